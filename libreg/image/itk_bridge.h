@@ -1,0 +1,54 @@
+#pragma once
+// Internal to the image layer: conversions between plain images and ITK images.
+#include <itkImage.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/image_grid.h"
+
+namespace brainshift::detail {
+
+/// Registers the NRRD, NIfTI and MetaImage IO factories once.
+void registerImageIO();
+
+template <class T>
+typename itk::Image<T, 3>::Pointer toItk(const Image<T>& img) {
+  using ItkImage = itk::Image<T, 3>;
+  auto out = ItkImage::New();
+  const auto& g = img.geometry;
+  typename ItkImage::RegionType region;
+  typename ItkImage::SpacingType spacing;
+  typename ItkImage::PointType origin;
+  typename ItkImage::DirectionType dir;
+  for (int a = 0; a < 3; ++a) {
+    region.SetSize(a, static_cast<itk::SizeValueType>(g.size[a]));
+    spacing[a] = g.spacing[a];
+    origin[a] = g.origin[a];
+    for (int b = 0; b < 3; ++b) dir(a, b) = g.direction(a, b);
+  }
+  out->SetRegions(region);
+  out->SetSpacing(spacing);
+  out->SetOrigin(origin);
+  out->SetDirection(dir);
+  out->Allocate();
+  std::copy(img.data.begin(), img.data.end(), out->GetBufferPointer());
+  return out;
+}
+
+template <class T>
+Image<T> fromItk(const itk::Image<T, 3>* in) {
+  Image<T> img;
+  auto& g = img.geometry;
+  const auto size = in->GetLargestPossibleRegion().GetSize();
+  for (int a = 0; a < 3; ++a) {
+    g.size[a] = static_cast<int>(size[a]);
+    g.spacing[a] = in->GetSpacing()[a];
+    g.origin[a] = in->GetOrigin()[a];
+    for (int b = 0; b < 3; ++b) g.direction(a, b) = in->GetDirection()(a, b);
+  }
+  img.data.assign(in->GetBufferPointer(), in->GetBufferPointer() + g.voxelCount());
+  return img;
+}
+
+}  // namespace brainshift::detail

@@ -51,10 +51,8 @@ function(brainshift_target_defaults target)
 endfunction()
 
 add_subdirectory(libreg)
-if(EXISTS ${PROJECT_SOURCE_DIR}/data-synthetic/phantom.cpp)  # TEMP while phantom.cpp is written
-  add_subdirectory(data-synthetic)
-  add_subdirectory(tools)
-endif()
+add_subdirectory(data-synthetic)
+add_subdirectory(tools)
 
 
 if(BRAINSHIFT_BUILD_TESTS)

@@ -5,14 +5,20 @@
 #include <CGAL/Image_3.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_3/generate_label_weights.h>
+#include <CGAL/Mesh_3/initialize_triangulation_from_labeled_image.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_constant_domain_field_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/make_mesh_3.h>
+#include <CGAL/refine_mesh_3.h>
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cstring>
+#include <iostream>
+#include <sstream>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -29,22 +35,51 @@ using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 using SizingField = CGAL::Mesh_constant_domain_field_3<Domain::R, Domain::Index>;
 
-// CGAL image in "scaled index space": point = spacing ⊙ index (no origin, no rotation).
-// Meshing there and mapping nodes through origin + direction · p afterwards keeps every
-// angle (direction is orthonormal) and supports any direction matrix.
-CGAL::Image_3 toCgalImage(const LabelImage& img, const std::set<Label>& keep) {
+// CGAL image in "scaled index space" of the bounding box of the kept labels (plus a
+// margin): point = spacing ⊙ (index − lo). Meshing there and mapping nodes through
+// origin + direction · (spacing ⊙ lo + p) afterwards keeps every angle (direction is
+// orthonormal), supports any direction matrix, and skips the empty part of the field of view.
+struct CroppedImage {
+  CGAL::Image_3 image;
+  Eigen::Vector3d offsetMm;  // spacing ⊙ lo
+};
+
+CroppedImage toCgalImage(const LabelImage& img, const std::set<Label>& keep, int margin) {
   const auto& g = img.geometry;
-  _image* im = _createImage(g.size[0], g.size[1], g.size[2], 1, g.spacing[0], g.spacing[1],
-                            g.spacing[2], sizeof(Label), WK_FIXED, SGN_UNSIGNED);
+  std::array<int, 3> lo = g.size, hi{-1, -1, -1};
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+        if (keep.count(img.data[g.linear(i, j, k)])) {
+          const int ijk[3] = {i, j, k};
+          for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+        }
+  std::array<int, 3> n;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, lo[a] - margin);
+    hi[a] = std::min(g.size[a] - 1, hi[a] + margin);
+    n[a] = hi[a] - lo[a] + 1;
+  }
+  _image* im = _createImage(n[0], n[1], n[2], 1, g.spacing[0], g.spacing[1], g.spacing[2],
+                            sizeof(Label), WK_FIXED, SGN_UNSIGNED);
   auto* dst = static_cast<Label*>(im->data);
-  for (std::size_t v = 0; v < img.data.size(); ++v)
-    dst[v] = keep.count(img.data[v]) ? img.data[v] : Label{0};
-  return CGAL::Image_3(im);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        const Label v = img.data[g.linear(i + lo[0], j + lo[1], k + lo[2])];
+        *dst++ = keep.count(v) ? v : Label{0};
+      }
+  return {CGAL::Image_3(im), g.spacing.cwiseProduct(Eigen::Vector3d(lo[0], lo[1], lo[2]))};
 }
 
 }  // namespace
 
-TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt) {
+TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
+                       ImageMeshTimings* timings) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto since = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
+  ImageMeshTimings tm;
   const auto& g = labels.geometry;
   if (labels.data.empty() || labels.data.size() != g.voxelCount())
     throw InputError("labelmap is empty or its size does not match its geometry");
@@ -69,15 +104,18 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt) {
   if (!(opt.sizeMm > 0)) throw InputError("--size-mm must be > 0");
   if (!(opt.facetDistanceMm > 0)) throw InputError("--facet-distance-mm must be > 0");
 
-  const CGAL::Image_3 image = toCgalImage(labels, keep);
+  const CroppedImage cropped = toCgalImage(labels, keep, 4);
+  const CGAL::Image_3& image = cropped.image;
   CGAL::Random rng(0);  // fixed seed: the same input gives the same mesh
-  const double sigma = g.spacing.maxCoeff();
-  const CGAL::Image_3 weights = opt.smoothLabels
-                                    ? CGAL::Mesh_3::generate_label_weights(image, sigma)
+  auto clock = Clock::now();
+  const bool smooth = opt.labelSmoothingMm > 0;
+  const CGAL::Image_3 weights = smooth
+                                    ? CGAL::Mesh_3::generate_label_weights(image, opt.labelSmoothingMm)
                                     : CGAL::Image_3();
+  tm.weights = since(clock);
   namespace P = CGAL::parameters;
   const Domain domain =
-      opt.smoothLabels
+      smooth
           ? Domain::create_labeled_image_mesh_domain(image, P::weights = weights,
                                                      P::relative_error_bound = 1e-6,
                                                      P::p_rng = &rng)
@@ -103,11 +141,30 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt) {
                           P::cell_size = cellSize);
 
   CGAL::get_default_random() = CGAL::Random(0);
-  const C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(
-      domain, criteria,
-      opt.lloyd ? P::lloyd() : P::no_lloyd(), opt.odt ? P::odt() : P::no_odt(),
-      opt.perturb ? P::perturb(P::sliver_bound = opt.sliverBoundDeg) : P::no_perturb(),
-      opt.exude ? P::exude(P::sliver_bound = opt.sliverBoundDeg) : P::no_exude());
+  clock = Clock::now();
+  // Seed every connected component of every label (CGAL's default initial points come
+  // from random rays and can miss a whole component, e.g. one lateral ventricle).
+  C3t3 c3t3;
+  {
+    std::ostringstream chatter;  // CGAL reports its progress on std::cout: keep stdout ours
+    std::streambuf* saved = std::cout.rdbuf(chatter.rdbuf());
+    try {
+      ::initialize_triangulation_from_labeled_image(c3t3, domain, image, criteria, Label{0});
+    } catch (...) {
+      std::cout.rdbuf(saved);
+      throw;
+    }
+    std::cout.rdbuf(saved);
+  }
+  CGAL::refine_mesh_3(c3t3, domain, criteria, P::no_lloyd(), P::no_odt(), P::no_perturb(),
+                      P::no_exude());
+  tm.refine = since(clock);
+  clock = Clock::now();
+  if (opt.lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, P::time_limit = 0);
+  if (opt.odt) CGAL::odt_optimize_mesh_3(c3t3, domain, P::time_limit = 0);
+  if (opt.perturb) CGAL::perturb_mesh_3(c3t3, domain, P::sliver_bound = opt.sliverBoundDeg);
+  if (opt.exude) CGAL::exude_mesh_3(c3t3, P::sliver_bound = opt.sliverBoundDeg);
+  tm.optimise = since(clock);
 
   // Export the cells of the complex and the vertices they use.
   const Tr& tr = c3t3.triangulation();
@@ -123,7 +180,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt) {
       auto [it, inserted] = id.emplace(vh, static_cast<int>(pts.size()));
       if (inserted) {
         const auto& p = tr.point(vh).point();
-        pts.push_back(g.origin + g.direction * Eigen::Vector3d(p.x(), p.y(), p.z()));
+        pts.push_back(g.origin + g.direction * (cropped.offsetMm + Eigen::Vector3d(p.x(), p.y(), p.z())));
       }
       mesh.tets(a, t) = it->second;
     }
@@ -135,6 +192,8 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt) {
   for (Eigen::Index c = 0; c < mesh.tets.cols(); ++c)
     if (tetVolume(mesh, static_cast<int>(c)) < 0) std::swap(mesh.tets(2, c), mesh.tets(3, c));
   computeBoundaryFacets(mesh);
+  tm.total = since(t0);
+  if (timings) *timings = tm;
   return mesh;
 }
 

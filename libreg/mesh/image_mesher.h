@@ -13,10 +13,10 @@ struct ImageMeshOptions {
   double sizeMm = 3.0;                     ///< default cell size: upper bound on tet circumradius, also the facet size, mm
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding sizeMm (e.g. {2: 2.0} for ventricles)
   std::vector<Label> labels;               ///< labels to mesh; others are treated as outside. Empty: every non-zero label
-  double facetDistanceMm = 0.5;            ///< bound on facet-centre distance to the label surface, mm (volume accuracy)
+  double facetDistanceMm = 0.4;            ///< bound on facet-centre distance to the label surface, mm (volume accuracy)
   double facetAngleDeg = 25.0;             ///< lower bound on surface-triangle angles, degrees (≤ 30 for termination)
   double cellRadiusEdgeRatio = 3.0;        ///< upper bound on circumradius / shortest edge of tets
-  bool smoothLabels = true;                ///< Gaussian label weights (CGAL generate_label_weights): smooth, staircase-free surfaces
+  double labelSmoothingMm = 0.0;           ///< σ of CGAL's Gaussian label weights (smooth, staircase-free surfaces), mm; 0 = off
   bool perturb = true;                     ///< sliver perturbation after refinement
   bool exude = true;                       ///< sliver exudation after refinement
   bool odt = false;                        ///< ODT smoothing (slower)
@@ -24,9 +24,18 @@ struct ImageMeshOptions {
   double sliverBoundDeg = 10.0;            ///< perturb/exude target: smallest dihedral angle to reach, degrees
 };
 
+/// Wall time of the meshing phases, seconds.
+struct ImageMeshTimings {
+  double weights = 0;    ///< Gaussian label weights (smoothLabels)
+  double refine = 0;     ///< Delaunay refinement
+  double optimise = 0;   ///< ODT/Lloyd/perturb/exude
+  double total = 0;      ///< everything, including export
+};
+
 /// Meshes the labelled image. Tet labels are the image labels; node positions are LPS mm
 /// (image origin, spacing and direction applied); tets positively oriented; facets filled.
 /// Throws InputError if a requested label is absent or nothing is left to mesh.
-TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& options);
+TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& options,
+                       ImageMeshTimings* timings = nullptr);
 
 }  // namespace brainshift

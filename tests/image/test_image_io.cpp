@@ -13,8 +13,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A directory per test: CTest runs tests in parallel processes.
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "brainshift_test_image";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string dir = std::string("brainshift_test_image_") + info->test_suite_name() + "_" + info->name();
+  for (char& c : dir)
+    if (c == '/') c = '_';
+  const fs::path d = fs::temp_directory_path() / dir;
   fs::create_directories(d);
   return d / name;
 }

@@ -1,1 +1,4 @@
-
+# Benchmarks: programs that print tables and write CSV; never run as tests.
+add_executable(bench_mesh bench_mesh.cpp)
+target_link_libraries(bench_mesh PRIVATE reg_mesh reg_phantom)
+brainshift_target_defaults(bench_mesh)

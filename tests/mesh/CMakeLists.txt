@@ -1,0 +1,7 @@
+brainshift_test(test_mesh LABELS unit
+  SOURCES test_mesh_quality.cpp test_mesh_io.cpp test_surface_mesher.cpp test_image_mesher.cpp
+  LIBS reg_mesh)
+# The default phantom meshed at 3 mm, identity and tilted grids (~10 s each).
+brainshift_test(test_mesh_phantom LABELS slow
+  SOURCES test_mesh_phantom.cpp
+  LIBS reg_mesh reg_phantom)

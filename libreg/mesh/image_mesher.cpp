@@ -102,7 +102,11 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
     if (!(s > 0)) throw InputError("--label-size: size for label " + std::to_string(l) + " must be > 0");
   }
   if (!(opt.sizeMm > 0)) throw InputError("--size-mm must be > 0");
-  if (!(opt.facetDistanceMm > 0)) throw InputError("--facet-distance-mm must be > 0");
+  // Surface accuracy scales with the element size: a fixed small distance on a coarse mesh
+  // forces tiny surface facets under big cells, and the sliver optimiser then stalls.
+  double smallest = opt.sizeMm;
+  for (const auto& [l, s] : opt.labelSizeMm) smallest = std::min(smallest, s);
+  const double facetDistance = opt.facetDistanceMm > 0 ? opt.facetDistanceMm : 0.15 * smallest;
 
   const CroppedImage cropped = toCgalImage(labels, keep, 4);
   const CGAL::Image_3& image = cropped.image;
@@ -136,7 +140,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
     }
   }
   const Criteria criteria(P::facet_angle = opt.facetAngleDeg, P::facet_size = facetSize,
-                          P::facet_distance = opt.facetDistanceMm,
+                          P::facet_distance = facetDistance,
                           P::cell_radius_edge_ratio = opt.cellRadiusEdgeRatio,
                           P::cell_size = cellSize);
 

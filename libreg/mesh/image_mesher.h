@@ -13,7 +13,7 @@ struct ImageMeshOptions {
   double sizeMm = 3.0;                     ///< default cell size: upper bound on tet circumradius, also the facet size, mm
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding sizeMm (e.g. {2: 2.0} for ventricles)
   std::vector<Label> labels;               ///< labels to mesh; others are treated as outside. Empty: every non-zero label
-  double facetDistanceMm = 0.4;            ///< bound on facet-centre distance to the label surface, mm (volume accuracy)
+  double facetDistanceMm = 0;              ///< bound on facet-centre distance to the label surface, mm; ≤ 0: auto = 0.15 × smallest size
   double facetAngleDeg = 25.0;             ///< lower bound on surface-triangle angles, degrees (≤ 30 for termination)
   double cellRadiusEdgeRatio = 3.0;        ///< upper bound on circumradius / shortest edge of tets
   double labelSmoothingMm = 0.0;           ///< σ of CGAL's Gaussian label weights (smooth, staircase-free surfaces), mm; 0 = off

@@ -42,8 +42,10 @@ int main(int argc, char** argv) {
   const double tPhantom = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("default phantom: %d x %d x %d voxels at 1 mm, generated in %.2f s\n",
               ph.labels.geometry.size[0], ph.labels.geometry.size[1], ph.labels.geometry.size[2], tPhantom);
-  std::printf("label smoothing sigma %.2f mm, facet distance %.2f mm, perturb+exude: %s\n\n",
-              base.labelSmoothingMm, base.facetDistanceMm, base.perturb ? "on" : "off");
+  std::printf("label smoothing sigma %.2f mm, facet distance %s, perturb: %s, exude: %s\n\n",
+              base.labelSmoothingMm,
+              base.facetDistanceMm > 0 ? (std::to_string(base.facetDistanceMm) + " mm").c_str() : "auto (0.15 x size)",
+              base.perturb ? "on" : "off", base.exude ? "on" : "off");
   std::printf("%7s %8s %8s %8s %8s %8s %8s %10s %8s %6s %9s\n", "size_mm", "nodes", "tets", "weights_s",
               "refine_s", "optim_s", "total_s", "tets_per_s", "min_dih", "<10deg", "max_vol_err%");
   std::ofstream out(csv);

@@ -1,0 +1,54 @@
+#include "materials/material.h"
+
+#include <algorithm>
+#include <type_traits>
+
+namespace brainshift {
+
+std::string materialName(const Material& m) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, LinearElastic>) return "linear elastic";
+        else if constexpr (std::is_same_v<T, NeoHookean>) return "neo-Hookean";
+        else if constexpr (std::is_same_v<T, Bimodular>) return "bi-modular";
+        else if constexpr (std::is_same_v<T, Ogden>) return "Ogden";
+        else return "Ogden viscoelastic";
+      },
+      m);
+}
+
+SmallStrainModuli smallStrainModuli(const Material& m) {
+  return std::visit(
+      [](const auto& x) -> SmallStrainModuli {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, LinearElastic>) return {x.lambda, x.mu};
+        else if constexpr (std::is_same_v<T, NeoHookean>) return {x.kappa - 2 * x.mu / 3, x.mu};
+        else if constexpr (std::is_same_v<T, Bimodular>) {
+          const double mu = std::max(x.muCompression, x.muExtension);
+          return {x.kappa - 2 * mu / 3, mu};
+        } else if constexpr (std::is_same_v<T, Ogden>) {
+          return {x.kappa - 2 * x.shearModulus() / 3, x.shearModulus()};
+        } else {
+          return {x.elastic.kappa - 2 * x.elastic.shearModulus() / 3, x.elastic.shearModulus()};
+        }
+      },
+      m);
+}
+
+Eigen::Matrix3d firstPiola(const Material& m, const Eigen::Matrix3d& F) {
+  return std::visit(
+      [&](const auto& x) -> Eigen::Matrix3d {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, LinearElastic>) {
+          return x.stress(0.5 * (F + F.transpose()) - Eigen::Matrix3d::Identity());
+        } else if constexpr (std::is_same_v<T, OgdenViscoelastic>) {
+          return F * x.longTerm().stress(F.transpose() * F);
+        } else {
+          return F * x.stress(F.transpose() * F);
+        }
+      },
+      m);
+}
+
+}  // namespace brainshift

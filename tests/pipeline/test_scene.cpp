@@ -1,0 +1,171 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "pipeline/scene.h"
+
+using namespace brainshift;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / "brainshift_scene_test";
+
+// A valid scene; tests patch one piece at a time.
+nlohmann::json goodScene() {
+  fs::create_directories(kDir);
+  std::ofstream(kDir / "mesh.vtu") << "placeholder";
+  std::ofstream(kDir / "nodes.txt") << "0 0 0 1\n";
+  return nlohmann::json::parse(R"({
+    "description": "test",
+    "mesh": {"file": "mesh.vtu"},
+    "materials": [
+      {"labels": [1], "model": "bimodular"},
+      {"labels": [2], "model": "neo-hookean", "E_Pa": 10, "nu": 0.1, "density_kg_m3": 1000},
+      {"labels": [3], "model": "ogden", "E_Pa": 3600, "alpha": -4.7, "nu": 0.49},
+      {"labels": [4], "model": "ogden-viscoelastic"}
+    ],
+    "boundary_conditions": [
+      {"type": "fixed", "nodes": {"label": 4}},
+      {"type": "displacement", "nodes": {"all_of": [{"surface": [1, 0]}, {"sphere": {"centre": [0, 0, 0], "radius_mm": 30}}]},
+       "displacement_mm": [0, 0, -8]},
+      {"type": "gravity", "acceleration_mm_s2": [0, 0, -9810]}
+    ],
+    "solver": {"type": "dynamic-relaxation", "tolerance_mm": 0.01}
+  })");
+}
+
+Scene parse(const nlohmann::json& j) { return parseScene(j.dump(), kDir / "scene.json"); }
+
+void expectError(const nlohmann::json& j, const std::string& fragment) {
+  try {
+    parse(j);
+    ADD_FAILURE() << "accepted a scene that should fail with '" << fragment << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scene.json"), std::string::npos) << e.what();
+  }
+}
+
+// Two unit cubes side by side along x, 6 tets each: labels 1 (x<1) and 4 (x>1).
+TetMesh twoCubes() {
+  TetMesh m;
+  m.X.resize(3, 12);
+  for (int i = 0; i < 12; ++i) m.X.col(i) << (i % 3), (i / 3) % 2, i / 6;
+  auto id = [](int x, int y, int z) { return x + 3 * y + 6 * z; };
+  const int paths[6][2] = {{1, 3}, {1, 5}, {2, 3}, {2, 6}, {4, 5}, {4, 6}};
+  m.tets.resize(4, 12);
+  m.labels.resize(12);
+  for (int c = 0; c < 2; ++c)
+    for (int t = 0; t < 6; ++t) {
+      auto v = [&](int b) { return id(c + (b & 1), (b >> 1) & 1, (b >> 2) & 1); };
+      m.tets.col(6 * c + t) << v(0), v(paths[t][0]), v(paths[t][1]), v(7);
+      if (tetVolume(m, 6 * c + t) < 0) std::swap(m.tets(2, 6 * c + t), m.tets(3, 6 * c + t));
+      m.labels[6 * c + t] = c == 0 ? 1 : 4;
+    }
+  computeBoundaryFacets(m);
+  return m;
+}
+
+}  // namespace
+
+TEST(Scene, ValidSceneParses) {
+  const Scene s = parse(goodScene());
+  EXPECT_EQ(s.materials.size(), 4u);
+  EXPECT_TRUE(std::holds_alternative<Bimodular>(s.materials[0].material));
+  EXPECT_TRUE(std::holds_alternative<OgdenViscoelastic>(s.materials[3].material));
+  ASSERT_EQ(s.boundaryConditions.size(), 3u);
+  EXPECT_EQ(s.boundaryConditions[1].nodes.kind, NodeSelector::Kind::AllOf);
+  EXPECT_EQ(s.mesh.file, kDir / "mesh.vtu");
+  EXPECT_DOUBLE_EQ(s.solver.toleranceMm, 0.01);
+}
+
+TEST(Scene, BadInputNamesTheKey) {
+  auto j = goodScene();
+  j["mesh"]["colour"] = "red";
+  expectError(j, "mesh.colour: unknown key");
+  j = goodScene();
+  j["materials"][1]["nu"] = 0.5;
+  expectError(j, "materials[1]");
+  j = goodScene();
+  j["materials"][1]["E_Pa"] = -3;
+  expectError(j, "materials[1]");
+  j = goodScene();
+  j["materials"][2]["alpha"] = 0;
+  expectError(j, "materials[2]");
+  j = goodScene();
+  j["materials"][1]["E_Pa"] = "stiff";
+  expectError(j, "materials[1].E_Pa: expected a number");
+  j = goodScene();
+  j["materials"][1]["labels"] = {1};
+  expectError(j, "already has a material");
+  j = goodScene();
+  j["mesh"]["file"] = "missing.vtu";
+  expectError(j, "mesh.file: file not found");
+  j = goodScene();
+  j["boundary_conditions"] = nlohmann::json::array({j["boundary_conditions"][2]});
+  expectError(j, "float free");
+  j = goodScene();
+  j["boundary_conditions"][0]["type"] = "glue";
+  expectError(j, "boundary_conditions[0].type: unknown boundary condition");
+  j = goodScene();
+  j["boundary_conditions"][1]["nodes"] = {{"sphere", {{"centre", {0, 0, 0}}, {"radius_mm", -1}}}};
+  expectError(j, "radius_mm: must be > 0");
+  j = goodScene();
+  j["solver"]["type"] = "magic";
+  expectError(j, "solver.type");
+  j = goodScene();
+  j["materials"][0]["model"] = "jelly";
+  expectError(j, "materials[0].model");
+  EXPECT_THROW(parseScene("{ not json", kDir / "scene.json"), InputError);
+  EXPECT_THROW(readScene(kDir / "absent.json"), InputError);
+}
+
+TEST(Scene, ResolveSelectsNodesAndCatchesConflicts) {
+  const TetMesh mesh = twoCubes();
+  auto j = goodScene();
+  j["materials"] = nlohmann::json::parse(R"([{"labels": [1, 4], "model": "neo-hookean", "E_Pa": 3000, "nu": 0.49}])");
+  j["boundary_conditions"] = nlohmann::json::parse(R"([
+    {"type": "fixed", "nodes": {"plane": {"point": [1.9, 0, 0], "normal": [1, 0, 0]}}},
+    {"type": "displacement", "nodes": {"box": {"min": [-0.1, -0.1, -0.1], "max": [0.1, 1.1, 1.1]}}, "displacement_mm": [-1, 0, 0]},
+    {"type": "pressure", "surface": [1, 0], "pressure_Pa": 100}
+  ])");
+  const SceneLoads L = resolveScene(parse(j), mesh);
+  EXPECT_EQ(L.fixed.size(), 4u);           // x = 2 face
+  EXPECT_EQ(L.prescribedIds.size(), 4u);   // x = 0 face
+  EXPECT_DOUBLE_EQ(L.prescribedU(0, 0), -1.0);
+  // Pressure on the closed exterior of label 1 (5 faces, not the 1|4 interface): net force
+  // = −p ∮ n dA over those faces = −p (−(face x=1 normal)) · 1 = +p ... along +x.
+  const Eigen::Vector3d net = L.nodalForce.rowwise().sum();
+  EXPECT_NEAR(net.x(), 100.0, 1e-9);
+  EXPECT_NEAR(net.y(), 0.0, 1e-9);
+  EXPECT_NEAR(net.z(), 0.0, 1e-9);
+
+  // A node both fixed and prescribed.
+  j["boundary_conditions"][1]["nodes"] = "all";
+  try {
+    resolveScene(parse(j), mesh);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("also fixed"), std::string::npos) << e.what();
+  }
+  // A mesh label without material, and a material label absent from the mesh.
+  auto k = goodScene();
+  k["materials"] = nlohmann::json::parse(R"([{"labels": [1], "model": "bimodular"}])");
+  k["boundary_conditions"] = nlohmann::json::parse(R"([{"type": "fixed", "nodes": "all"}])");
+  EXPECT_THROW(resolveScene(parse(k), mesh), InputError);
+  k["materials"] = nlohmann::json::parse(R"([{"labels": [1, 4, 9], "model": "bimodular"}])");
+  EXPECT_THROW(resolveScene(parse(k), mesh), InputError);
+  // An empty selection names the selector.
+  k["materials"] = nlohmann::json::parse(R"([{"labels": [1, 4], "model": "bimodular"}])");
+  k["boundary_conditions"] = nlohmann::json::parse(R"([{"type": "fixed", "nodes": {"sphere": {"centre": [50, 50, 50], "radius_mm": 1}}}])");
+  try {
+    resolveScene(parse(k), mesh);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary_conditions[0].nodes: selects no node"), std::string::npos) << e.what();
+  }
+}

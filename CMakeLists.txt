@@ -43,8 +43,9 @@ target_link_libraries(brainshift_itk INTERFACE ${ITK_LIBRARIES})
 
 # Warnings on for every target of ours.
 function(brainshift_target_defaults target)
+  # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels (-march=native).
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
-    $<$<CONFIG:Release>:-O3>)
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> $<$<CONFIG:Release>:-O3>)
   if(BRAINSHIFT_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()

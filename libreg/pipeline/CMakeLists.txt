@@ -1,6 +1,7 @@
 # Pipeline: scene files and the jobs that chain the stages (mesh → solve → outputs).
 add_library(reg_pipeline STATIC
   json_reader.cpp
+  result_fields.cpp
   scene.cpp)
 target_link_libraries(reg_pipeline PUBLIC reg_core reg_materials reg_mesh nlohmann_json::nlohmann_json)
 brainshift_target_defaults(reg_pipeline)

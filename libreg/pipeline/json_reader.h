@@ -29,7 +29,10 @@ class JsonObject {
   std::vector<int> integers(const std::string& key);
   /// A sub-object / sub-array, marked as read.
   const nlohmann::json& value(const std::string& key);
-  std::string path(const std::string& key) const { return where_ + "." + key; }
+  /// "file: a.b.key" (the first level after the file name is separated by ": ").
+  std::string path(const std::string& key) const {
+    return where_ + (where_.find(": ") == std::string::npos ? ": " : ".") + key;
+  }
   const std::string& where() const { return where_; }
   /// Throws InputError naming the first key never asked for.
   void done() const;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/error.h"
 #include "pipeline/scene.h"
@@ -168,4 +169,21 @@ TEST(Scene, ResolveSelectsNodesAndCatchesConflicts) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("boundary_conditions[0].nodes: selects no node"), std::string::npos) << e.what();
   }
+}
+
+// The complete example in docs/scene.md must stay a valid scene.
+TEST(Scene, DocumentedExampleParses) {
+  std::ifstream in(std::string(BRAINSHIFT_SOURCE_DIR) + "/docs/scene.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  const auto start = doc.find("```json\n"), end = doc.find("```", start + 8);
+  ASSERT_NE(start, std::string::npos);
+  const fs::path dir = kDir / "doc_example";
+  fs::create_directories(dir / "case");
+  std::ofstream(dir / "case" / "preop_labels.nrrd") << "placeholder";
+  const Scene s = parseScene(doc.substr(start + 8, end - start - 8), dir / "scene.json");
+  EXPECT_EQ(s.materials.size(), 3u);
+  EXPECT_EQ(s.boundaryConditions.size(), 3u);
+  EXPECT_EQ(s.mesh.meshing.labelSizeMm.at(2), 3.0);
 }

@@ -115,7 +115,9 @@ BRAINSHIFT_ALWAYS_INLINE void Bimodular::pk1(const double* F, double* P) const {
   const double bf = (kappa * (J - 1.0) * J - Jm23 * SC * (1.0 / 3.0)) * Jinv;
   const double Hm[9] = {H00, H01, H02, H01, H11, H12, H02, H12, H22};
   const double cof[9] = {c0, c1, c2, c3, c4, c5, c6, c7, c8};
+#pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 3
     for (int j = 0; j < 3; ++j) {
       const double FH = F[3 * i] * Hm[j] + F[3 * i + 1] * Hm[3 + j] + F[3 * i + 2] * Hm[6 + j];
       P[3 * i + j] = af * F[3 * i + j] + gf * FH + bf * cof[3 * i + j];

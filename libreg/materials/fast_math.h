@@ -24,6 +24,7 @@ BRAINSHIFT_ALWAYS_INLINE double invCbrt(double x) {
   const std::int64_t ybits = static_cast<std::int64_t>(guess);
   double y;
   std::memcpy(&y, &ybits, sizeof y);
+#pragma GCC unroll 4
   for (int it = 0; it < 4; ++it) y = y * (4.0 - x * y * y * y) * (1.0 / 3.0);
   return y;
 }

@@ -42,6 +42,7 @@ BRAINSHIFT_ALWAYS_INLINE void NeoHookean::pk1(const double* F, double* P) const 
   const double c6 = F[1] * F[5] - F[2] * F[4], c7 = F[2] * F[3] - F[0] * F[5], c8 = F[0] * F[4] - F[1] * F[3];
   const double J = F[0] * c0 + F[1] * c1 + F[2] * c2;
   double I1 = 0;
+#pragma GCC unroll 9
   for (int i = 0; i < 9; ++i) I1 += F[i] * F[i];
   const double Jm13 = invCbrt(J), Jm23 = Jm13 * Jm13, Jinv = Jm23 * Jm13;
   const double a = mu * Jm23;                                  // coefficient of F

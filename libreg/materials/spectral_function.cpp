@@ -6,7 +6,15 @@
 namespace brainshift {
 
 Spectral spectralDecomposition(const Eigen::Matrix3d& A) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
+  // Closed form first (fast); verified by the reconstruction residual, which the
+  // iterative solver replaces when the closed form lost accuracy (clustered eigenvalues).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(A);
+  const Eigen::Matrix3d n = es.eigenvectors();
+  const double res = (n * es.eigenvalues().asDiagonal() * n.transpose() - A).cwiseAbs().maxCoeff() +
+                     (n.transpose() * n - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() * A.cwiseAbs().maxCoeff();
+  if (res <= 1e-14 * A.cwiseAbs().maxCoeff()) return {es.eigenvalues(), n};
+  es.compute(A);
   return {es.eigenvalues(), es.eigenvectors()};
 }
 

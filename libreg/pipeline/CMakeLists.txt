@@ -2,6 +2,8 @@
 add_library(reg_pipeline STATIC
   json_reader.cpp
   result_fields.cpp
-  scene.cpp)
-target_link_libraries(reg_pipeline PUBLIC reg_core reg_materials reg_mesh nlohmann_json::nlohmann_json)
+  scene.cpp
+  solve_job.cpp)
+target_link_libraries(reg_pipeline PUBLIC reg_core reg_materials reg_mesh reg_fem reg_image
+  nlohmann_json::nlohmann_json)
 brainshift_target_defaults(reg_pipeline)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "image/image_io.h"
@@ -118,4 +119,67 @@ TEST(Cli, UnwritableOutputExitsFive) {
   const CliRun r = run("mesh --labels " + (d / "cube.nrrd").string() + " --size-mm 3 --out /nonexistent/dir/m.vtu");
   EXPECT_EQ(r.code, 5) << r.out;
   EXPECT_NE(r.out.find("/nonexistent/dir"), std::string::npos) << r.out;
+}
+
+namespace {
+// Closed box [0,20]×[0,20]×[0,10] as a legacy VTK surface.
+void writeBox(const fs::path& p) {
+  std::ofstream o(p);
+  o << "# vtk DataFile Version 3.0\nSPACE=LPS\nASCII\nDATASET POLYDATA\nPOINTS 8 double\n";
+  for (int i = 0; i < 8; ++i) o << 20 * (i & 1) << ' ' << 20 * ((i >> 1) & 1) << ' ' << 10 * ((i >> 2) & 1) << '\n';
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  o << "POLYGONS 12 48\n";
+  for (const auto& f : q) o << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << "\n3 " << f[0] << ' ' << f[2] << ' ' << f[3] << '\n';
+}
+
+void writeBlockScene(const fs::path& p, double topDisplacementMm) {
+  std::ofstream(p) << R"({
+    "mesh": {"file": "box.vtu"},
+    "materials": [{"labels": [1], "model": "neo-hookean", "E_Pa": 3000, "nu": 0.45}],
+    "boundary_conditions": [
+      {"type": "fixed", "nodes": {"plane": {"point": [0, 0, 0.01], "normal": [0, 0, -1]}}},
+      {"type": "displacement", "displacement_mm": [0, 0, )" << topDisplacementMm << R"(],
+       "nodes": {"plane": {"point": [0, 0, 9.99], "normal": [0, 0, 1]}}}
+    ]})";
+}
+}  // namespace
+
+TEST(Cli, SolveWritesResultAndReport) {
+  const fs::path d = dir();
+  writeBox(d / "box.vtk");
+  CliRun r = run("mesh --surface " + (d / "box.vtk").string() + " --size-mm 4 --out " + (d / "box.vtu").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  writeBlockScene(d / "scene.json", -1.0);
+  r = run("solve --scene " + (d / "scene.json").string() + " --out " + (d / "out").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Converged"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(d / "out/result.vtu"));
+  std::ifstream in(d / "out/solve.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("\"status\": \"Converged\""), std::string::npos) << ss.str();
+}
+
+TEST(Cli, FailedSolveExitsFourWithReportButNoResult) {
+  const fs::path d = dir();
+  writeBox(d / "box.vtk");
+  ASSERT_EQ(run("mesh --surface " + (d / "box.vtk").string() + " --size-mm 4 --out " + (d / "box.vtu").string()).code, 0);
+  writeBlockScene(d / "scene.json", -15.0);  // the top is pushed through the fixed bottom
+  const CliRun r = run("solve --scene " + (d / "scene.json").string() + " --out " + (d / "out").string() + " --quiet");
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out/result.vtu"));
+  std::ifstream in(d / "out/solve.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("InvertedElement"), std::string::npos) << ss.str();
+  EXPECT_EQ(ss.str().find("nan"), std::string::npos) << "no NaN in the report";
+}
+
+TEST(Cli, BadSceneExitsThreeNamingTheKey) {
+  const fs::path d = dir();
+  std::ofstream(d / "scene.json") << R"({"mesh": {"file": "nope.vtu"}, "materials": [], "boundary_conditions": []})";
+  const CliRun r = run("solve --scene " + (d / "scene.json").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("mesh.file"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
 }

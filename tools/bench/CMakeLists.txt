@@ -2,3 +2,4 @@
 add_executable(bench_mesh bench_mesh.cpp)
 target_link_libraries(bench_mesh PRIVATE reg_mesh reg_phantom)
 brainshift_target_defaults(bench_mesh)
+include(CMakeLists-fem.txt)

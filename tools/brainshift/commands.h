@@ -7,6 +7,7 @@ namespace brainshift::cli {
 
 void addPhantomCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
+void addSolveCommand(CLI::App& app);
 
 /// Thrown by a command whose computation ended with a failure status (exit code 4).
 struct NumericalFailure : std::runtime_error {

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       "            4 computation failed with a status (e.g. invalid mesh), 5 output not written.");
   cli::addPhantomCommand(app);
   cli::addMeshCommand(app);
+  cli::addSolveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

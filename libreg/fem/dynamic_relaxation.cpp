@@ -1,0 +1,234 @@
+#include "fem/dynamic_relaxation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "fem/fe_model_data.h"
+
+namespace brainshift {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Heavy {
+  double alpha, beta;
+};
+Heavy heavyBall(double lmax, double lmin, double dtScale) {
+  const double a = std::sqrt(lmax), b = std::sqrt(lmin);
+  return {4.0 / ((a + b) * (a + b)) * dtScale * dtScale, ((a - b) / (a + b)) * ((a - b) / (a + b))};
+}
+
+Eigen::Vector3d centroid(const FeModel& m, int e) {
+  const Eigen::VectorXi n = m.elementNodes(e);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int a = 0; a < 4; ++a) c += m.referencePositions().col(n[a]);
+  return c / 4;
+}
+
+// Nodal masses from element densities ρ_e (mesh order).
+void nodalMasses(const FeModel& m, const Eigen::VectorXd& rho, Eigen::VectorXd& mass) {
+  mass.setZero(m.nodeCount());
+  const bool quad = m.isQuadratic();
+  for (int e = 0; e < m.elementCount(); ++e) {
+    const double me = rho[e] * m.elementVolume(e);
+    const Eigen::VectorXi n = m.elementNodes(e);
+    for (int a = 0; a < n.size(); ++a) mass[n[a]] += me * (quad ? (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0) : 0.25);
+  }
+}
+}  // namespace
+
+double smoothRamp(double t) {
+  if (t <= 0) return 0;
+  if (t >= 1) return 1;
+  return t * t * t * (10 + t * (-15 + 6 * t));
+}
+
+SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
+                                   const DynamicRelaxationOptions& opt) {
+  const auto tStart = Clock::now();
+  SolveReport rep;
+  const DofConstraints dofs = resolveBoundaryConditions(model, bc);
+  const int N = model.nodeCount(), ndof = 3 * N, M = model.elementCount();
+  const int threads = model.data().threads;
+
+  // --- setup: fictitious element densities so that λmax(M⁻¹K) ≤ 1 --------------------
+  u.setZero(3, N);
+  Eigen::VectorXd rho = model.tangentNorm(u).cwiseProduct(model.stiffnessGeometry());
+  Eigen::VectorXd mass;
+  nodalMasses(model, rho, mass);
+  const double lmax = 1.0;
+  // Initial lowest-frequency guess: quarter wave over the model's extent L with elements
+  // of typical size h, λmin/λmax ≈ (π h / 4L)²; refined from the iterates.
+  const Eigen::Matrix3Xd& X = model.referencePositions();
+  const double L = (X.rowwise().maxCoeff() - X.rowwise().minCoeff()).maxCoeff();
+  std::vector<double> sizes(static_cast<std::size_t>(M));
+  for (int e = 0; e < M; ++e) sizes[e] = std::cbrt(6 * std::sqrt(2.0) * model.elementVolume(e));
+  std::nth_element(sizes.begin(), sizes.begin() + M / 2, sizes.end());
+  const double h = sizes[M / 2] * (model.isQuadratic() ? 0.5 : 1.0);
+  const double hMin = *std::min_element(sizes.begin(), sizes.end()) * (model.isQuadratic() ? 0.5 : 1.0);
+  double lmin = std::clamp(std::pow(M_PI * h / (4 * L), 2.0), 1e-10, 0.25);
+  Heavy hb = heavyBall(lmax, lmin, opt.timeStepScale);
+  const int loadSteps =
+      opt.loadSteps > 0 ? opt.loadSteps : std::clamp(static_cast<int>(2 * M_PI / std::sqrt(lmin)), 50, 20000);
+
+  // Free-DOF mask and per-DOF inverse mass.
+  Eigen::Matrix3Xd freeMask = (!dofs.constrained).cast<double>();
+  Eigen::Matrix3Xd du = Eigen::Matrix3Xd::Zero(3, N), f = Eigen::Matrix3Xd::Zero(3, N), fPrev = f;
+  Eigen::Matrix3Xd checkpoint = u;
+  Eigen::VectorXd invMass = mass.cwiseInverse();
+  ForceWorkspace ws = model.makeWorkspace();
+  rep.timings.push_back({"setup", since(tStart)});
+
+  double num = 0, den = 0;       // Rayleigh-quotient accumulators
+  int window = 0, below = 0, growth = 0;
+  std::vector<double> history;   // max|Δu| per step after the ramp
+  double err = INFINITY, prevMaxDu = 0;
+  const auto tLoop = Clock::now();
+  double tLoadEnd = 0, tCheck = 0;
+  SolveStatus status = SolveStatus::MaxIterations;
+  int n = 0;
+  for (; n < opt.maxIterations; ++n) {
+    const double sNow = smoothRamp(static_cast<double>(n) / loadSteps);
+    const double sNext = smoothRamp(static_cast<double>(n + 1) / loadSteps);
+    const ForceCheck chk = model.internalForce(u, f, ws);
+    if (chk.invertedElement >= 0) {
+      // An inversion reached by an oscillating blow-up (large, growing, sign-flipping
+      // steps) is a divergence; otherwise the load itself inverts the element.
+      const bool blowUp = growth >= 2 || (growth >= 1 && prevMaxDu > 0.1 * hMin);
+      status = blowUp ? SolveStatus::Diverged : SolveStatus::InvertedElement;
+      rep.invertedElement = chk.invertedElement;
+      rep.invertedPosition = centroid(model, chk.invertedElement);
+      u -= du;  // back to the last (finite, uninverted) state
+      if (!u.allFinite()) u = checkpoint;
+      break;
+    }
+    const bool ramping = n < loadSteps;
+    double maxDu = 0, maxR = 0, dot = 0, rnum = 0, rden = 0;
+    const double alpha = hb.alpha, beta = hb.beta;
+    double* U = u.data();
+    double* D = du.data();
+    const double* F = f.data();
+    const double* FP = fPrev.data();
+    const double* W = freeMask.data();
+    const double* V = dofs.value.data();
+    const double* Lo = dofs.load.data();
+    const double* IM = invMass.data();
+    const double* MS = mass.data();
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) \
+    reduction(max : maxDu, maxR) reduction(+ : dot, rnum, rden)
+    for (int i = 0; i < ndof; ++i) {
+      const double w = W[i], dOld = D[i];
+      const double r = w * (sNow * Lo[i] - F[i]);
+      const double dFree = beta * dOld + alpha * IM[i / 3] * r;
+      const double dNew = w > 0 ? dFree : sNext * V[i] - U[i];
+      rnum += w * dOld * (F[i] - FP[i]);
+      rden += w * dOld * dOld * MS[i / 3];
+      dot += w * dNew * dOld;
+      U[i] += dNew;
+      D[i] = dNew;
+      maxDu = std::max(maxDu, w * std::abs(dNew));
+      maxR = std::max(maxR, std::abs(r));
+    }
+    std::swap(f, fPrev);
+    rep.residual = maxR;
+    rep.minJ = chk.minJ;
+    if (!std::isfinite(maxDu) || !std::isfinite(maxR)) {
+      status = SolveStatus::Diverged;
+      u = checkpoint;
+      break;
+    }
+    // Instability: increments growing while flipping sign every step (the highest modes;
+    // the load ramp grows them monotonically, a slow oscillation flips them rarely).
+    growth = (n > 0 && maxDu > 1.25 * prevMaxDu && dot < 0) ? growth + 1 : 0;
+    prevMaxDu = maxDu;
+    if (growth >= 4) {
+      status = SolveStatus::Diverged;
+      u = checkpoint;
+      break;
+    }
+    if (n == loadSteps) tLoadEnd = since(tLoop);
+    // Lowest-frequency estimate (after the ramp: prescribed DOFs then stand still).
+    if (!ramping) {
+      num += rnum;
+      den += rden;
+      if (++window >= opt.estimateInterval) {
+        if (den > 0 && num > 0 && std::isfinite(num / den)) {
+          lmin = std::clamp(num / den, 1e-12, 0.25);
+          hb = heavyBall(lmax, lmin, opt.timeStepScale);
+        }
+        num = den = 0;
+        window = 0;
+      }
+      history.push_back(maxDu);
+      const int Wn = opt.estimateInterval;
+      const std::size_t H = history.size();
+      if (maxDu == 0) {
+        err = 0;
+      } else if (H > static_cast<std::size_t>(Wn)) {
+        const double old = history[H - 1 - Wn];
+        const double rateObs = old > 0 ? std::pow(maxDu / old, 1.0 / Wn) : 1.0;
+        const double rate = std::max(rateObs, std::sqrt(hb.beta));
+        err = rate < 1 ? rate / (1 - rate) * maxDu : INFINITY;
+      }
+      below = opt.safetyFactor * err < opt.tolerance ? below + 1 : 0;
+      if (below >= opt.convergedSteps) {
+        status = SolveStatus::Converged;
+        ++n;
+        break;
+      }
+    }
+    // Stable-step re-check at the current deformation; checkpoint.
+    if (opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0) {
+      const auto t0 = Clock::now();
+      checkpoint = u;
+      const Eigen::VectorXd need = model.tangentNorm(u).cwiseProduct(model.stiffnessGeometry());
+      bool changed = false;
+      for (int e = 0; e < M; ++e)
+        if (need[e] > rho[e]) {
+          rho[e] = 1.2 * need[e];
+          changed = true;
+        }
+      if (changed) {
+        nodalMasses(model, rho, mass);
+        invMass = mass.cwiseInverse();
+      }
+      tCheck += since(t0);
+      if (opt.verbose)
+        std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN%s\n", n,
+                     maxDu, err, lmin, maxR, changed ? ", masses increased" : "");
+    }
+  }
+  const double tTotal = since(tLoop);
+  if (tLoadEnd == 0) tLoadEnd = tTotal;
+  rep.timings.push_back({"load", tLoadEnd});
+  rep.timings.push_back({"relax", std::max(0.0, tTotal - tLoadEnd - tCheck)});
+  rep.timings.push_back({"recheck", tCheck});
+  rep.status = status;
+  rep.iterations = n;
+  rep.errorEstimate = err;
+  // Final state: residual and min J at the returned u.
+  {
+    const ForceCheck chk = model.internalForce(u, f, ws);
+    rep.minJ = chk.minJ;
+    double maxR = 0;
+    for (int i = 0; i < ndof; ++i)
+      if (!dofs.constrained.data()[i]) maxR = std::max(maxR, std::abs(dofs.load.data()[i] - f.data()[i]));
+    rep.residual = maxR;
+  }
+  std::ostringstream os;
+  os << "dynamic relaxation: " << toString(status) << " after " << n << " steps (" << loadSteps
+     << " loading), error bound " << err << " mm, residual " << rep.residual << " uN, min J " << rep.minJ;
+  if (rep.invertedElement >= 0)
+    os << ", inverted element " << rep.invertedElement << " at (" << rep.invertedPosition.transpose() << ") mm";
+  rep.message = os.str();
+  if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
+  return rep;
+}
+
+}  // namespace brainshift

@@ -1,0 +1,47 @@
+#pragma once
+// Adaptive dynamic relaxation (Joldes, Wittek & Miller 2011) for the static equilibrium
+// f_int(u) = f_ext: explicit central differences with fictitious (scaled) masses and
+// damping tuned to the estimated lowest frequency, stopped by an error bound.
+#include <Eigen/Core>
+
+#include "fem/boundary_conditions.h"
+#include "fem/fe_model.h"
+#include "fem/solve_report.h"
+
+namespace brainshift {
+
+struct DynamicRelaxationOptions {
+  double tolerance = 0.01;    ///< mm: stop when the bound ρ/(1−ρ)·max|Δu| stays below this
+  int maxIterations = 200000; ///< step budget, load ramp included
+  int loadSteps = 0;          ///< steps of the 10t³−15t⁴+6t⁵ load ramp; 0 = one estimated lowest period
+  int convergedSteps = 10;    ///< consecutive steps the bound must stay below tolerance
+  double safetyFactor = 1.5;  ///< stop when safetyFactor × bound < tolerance (the bound assumes one dominant mode)
+  double timeStepScale = 1.0; ///< multiplies the stable step (values > 1 are unstable; for tests)
+  int recheckInterval = 200;  ///< steps between stable-step re-checks at the current deformation
+  int estimateInterval = 10;  ///< steps per Rayleigh-quotient estimate of the lowest frequency
+  bool verbose = false;       ///< progress on stderr
+};
+
+/// Solves for the static displacement u (mm, 3×nodeCount; output only, starts from 0).
+/// Always returns a finite u: on Diverged the last checkpoint, on InvertedElement the
+/// last state before the inversion.
+///
+/// Per step n (pseudo-time step 1, lumped fictitious masses M):
+///   Δu^(n+1) = β Δu^n + α M⁻¹ (s_n f_ext − f_int(u^n)),   u^(n+1) = u^n + Δu^(n+1)
+///   α = 4/(√λmax + √λmin)²,  β = ((√λmax − √λmin)/(√λmax + √λmin))²
+/// (central differences with damping c: α = 2Δt²/(2+cΔt), β = (2−cΔt)/(2+cΔt), optimal
+/// c = 2ω_min). Masses are scaled per element so that λmax(M_e⁻¹K_e) ≤ 1 from the element
+/// bound ‖∂P/∂F‖·(geometry) — every element then runs at the same, stable step — and are
+/// increased when a re-check at the current deformation finds an element that stiffened
+/// or shrank (Ogden α = −4.7 in compression). λmin is re-estimated from the Rayleigh
+/// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed
+/// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay.
+/// Stop: safetyFactor·ρ/(1−ρ)·max|Δu| < tolerance for convergedSteps steps after the ramp,
+/// with ρ the larger of the observed decay rate of max|Δu| and the theoretical rate √β.
+SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
+                                   const DynamicRelaxationOptions& options = {});
+
+/// The load ramp s(t) = 10t³ − 15t⁴ + 6t⁵ for t ∈ [0, 1] (0 before, 1 after).
+double smoothRamp(double t);
+
+}  // namespace brainshift

@@ -1,0 +1,102 @@
+#pragma once
+// A finite-element model: reference mesh + materials per region + element formulation,
+// precomputed once (Total Lagrangian: every derivative is taken with respect to the
+// reference configuration, so shape-function gradients and volumes are fixed).
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "core/tet_mesh.h"
+#include "materials/material.h"
+
+namespace brainshift {
+
+/// Element formulation.
+enum class TetFormulation {
+  Linear,                  ///< 4-node tet, constant strain; locks as ν → 0.5
+  NodalAveragedPressure,   ///< 4-node tet, volumetric response from the nodal-averaged J (per region)
+  Quadratic,               ///< 10-node tet (midside nodes added), 4-point rule; the accuracy reference
+  QuadraticMeanDilatation  ///< 10-node tet, volumetric response from the element's mean J (P2/P0)
+};
+
+/// Material of every tet carrying `label`.
+struct RegionMaterial {
+  int label = 1;             ///< mesh label
+  Material material;         ///< constitutive model
+  double density = 1.0e-6;   ///< ρ0, g/mm³ (1.0e-6 = 1000 kg/m³; see core/units.h)
+};
+
+/// Options of FeModel.
+struct FeModelOptions {
+  TetFormulation formulation = TetFormulation::NodalAveragedPressure;  ///< element formulation
+  int threads = 0;  ///< OpenMP threads for element loops; 0 = automatic (one per 8000 tets, at most
+                    ///< omp_get_max_threads(): small meshes are faster on one thread)
+};
+
+/// Outcome of an internal-force evaluation.
+struct ForceCheck {
+  double minJ = 1.0;         ///< smallest J = det F over elements (quadrature points)
+  int invertedElement = -1;  ///< mesh id of an element with J ≤ 0 or non-finite J; −1 if none
+};
+
+struct FeModelData;  // precomputed element data (fem/fe_model_data.h)
+
+/// Preallocated buffers of internalForce() (one per solver; not shared between threads).
+struct ForceWorkspace {
+  std::vector<double> slotSum, slotJ;   ///< nodal-averaged J per (node, region) slot
+  std::vector<double> interfaceForce;   ///< 3·K per interface element
+  std::vector<double> interfaceVolume;  ///< V0·J per interface element (nodal averaging)
+};
+
+/// Precomputed FE model. Cheap to copy (shares its immutable data).
+/// Viscoelastic regions use their fully relaxed response (static solvers).
+class FeModel {
+ public:
+  /// Throws InputError for a label with no material, a label given twice, a non-positive
+  /// density or a tet with non-positive volume (naming the label or tet).
+  FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions, const FeModelOptions& options = {});
+
+  int nodeCount() const;                            ///< all nodes (vertices + midside nodes)
+  int vertexCount() const;                          ///< nodes of the linear mesh
+  int elementCount() const;                         ///< tets
+  const Eigen::Matrix3Xd& referencePositions() const;  ///< 3×nodeCount, mm
+  TetFormulation formulation() const;
+  bool isQuadratic() const;
+  /// For quadratic models: the two vertices of midside node vertexCount() + e (2×E).
+  const Eigen::Matrix2Xi& edgeEnds() const;
+
+  ForceWorkspace makeWorkspace() const;
+  /// Internal nodal forces f = ∂Π/∂u (µN, 3×nodeCount) at displacement u (mm). Race-free,
+  /// parallel, allocation-free; f is overwritten. A non-positive J is reported, not thrown.
+  ForceCheck internalForce(const Eigen::Matrix3Xd& u, Eigen::Matrix3Xd& f, ForceWorkspace& ws) const;
+
+  /// Total strain energy Π(u), µJ (= Pa·mm³); internalForce() is its exact gradient.
+  double strainEnergy(const Eigen::Matrix3Xd& u) const;
+
+  /// Consistent nodal loads of gravity g (mm/s²) on ρ0 per region, µN.
+  Eigen::Matrix3Xd gravityLoad(const Eigen::Vector3d& g) const;
+  /// Row-sum (linear) or HRZ (quadratic) lumped mass per node, g.
+  Eigen::VectorXd lumpedMass() const;
+
+  /// Element-level bounds for explicit stability, per element in mesh order:
+  /// λmax(M_e⁻¹K_e) ≤ ‖∂P/∂F‖ · stiffnessGeometry(e) / ρ_e, with M_e the element's lumped
+  /// mass at density ρ_e (1/mm²).
+  const Eigen::VectorXd& stiffnessGeometry() const;
+  /// Frobenius norm of ∂P/∂F per element (mesh order) at displacement u, Pa, by central
+  /// differences of the element stress (the upper bound used for time-step checks).
+  Eigen::VectorXd tangentNorm(const Eigen::Matrix3Xd& u) const;
+  /// Nodes of element e (mesh order): 4 or 10 ids.
+  Eigen::VectorXi elementNodes(int e) const;
+  /// Reference volume of element e, mm³.
+  double elementVolume(int e) const;
+  /// Index into regions() of element e.
+  int elementRegion(int e) const;
+  const std::vector<RegionMaterial>& regions() const;
+
+  const FeModelData& data() const { return *data_; }  ///< internals, for the solvers
+
+ private:
+  std::shared_ptr<const FeModelData> data_;
+};
+
+}  // namespace brainshift

@@ -1,0 +1,273 @@
+#include "fem/newton_solver.h"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "fem/tangent_stiffness.h"
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
+namespace brainshift {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// SPD direct solver with an indefinite fallback; the symbolic analysis is done once.
+class SparseSolver {
+ public:
+  bool factorize(const Eigen::SparseMatrix<double>& K) {
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+    if (!useLdlt_) {
+      if (!llt_) {
+        llt_ = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>();
+        llt_->analyzePattern(K);
+      }
+      llt_->factorize(K);
+      if (llt_->info() == Eigen::Success) {
+        lastLlt_ = true;
+        return true;
+      }
+    }
+#endif
+    if (!ldltAnalyzed_) {
+      ldlt_.analyzePattern(K);
+      ldltAnalyzed_ = true;
+    }
+    ldlt_.factorize(K);
+    lastLlt_ = false;
+    usedLdlt_ = true;
+    return ldlt_.info() == Eigen::Success;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+    if (lastLlt_) return llt_->solve(b);
+#endif
+    return ldlt_.solve(b);
+  }
+  const char* name() const {
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+    return usedLdlt_ ? "CHOLMOD supernodal LLT + SimplicialLDLT fallback" : "CHOLMOD supernodal LLT";
+#else
+    return "SimplicialLDLT";
+#endif
+  }
+
+ private:
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+  std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> llt_;
+#endif
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
+  bool ldltAnalyzed_ = false, lastLlt_ = false, usedLdlt_ = false, useLdlt_ = false;
+};
+
+struct Timers {
+  double assemble = 0, factorize = 0, solve = 0, force = 0;
+};
+}  // namespace
+
+SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
+                        const NewtonOptions& opt) {
+  const auto tStart = Clock::now();
+  SolveReport rep;
+  const DofConstraints dofs = resolveBoundaryConditions(model, bc);
+  const int N = model.nodeCount(), ndof = 3 * N;
+  u.setZero(3, N);
+  TangentStiffness T(model, dofs);
+  const std::vector<int>& freeOf = T.freeIndex();
+  const int nf = T.freeCount();
+  SparseSolver solver;
+  ForceWorkspace ws = model.makeWorkspace();
+  Eigen::Matrix3Xd f(3, N), fp(3, N), fm(3, N);
+  Timers tm;
+  rep.timings.push_back({"setup", since(tStart)});
+
+  auto force = [&](const Eigen::Matrix3Xd& x, Eigen::Matrix3Xd& out) {
+    const auto t0 = Clock::now();
+    const ForceCheck c = model.internalForce(x, out, ws);
+    tm.force += since(t0);
+    return c;
+  };
+  // Free part of (λ f_ext − f_int).
+  auto residual = [&](double lam, const Eigen::Matrix3Xd& fint) {
+    Eigen::VectorXd r(nf);
+    for (int i = 0; i < ndof; ++i)
+      if (freeOf[i] >= 0) r[freeOf[i]] = lam * dofs.load.data()[i] - fint.data()[i];
+    return r;
+  };
+  auto addFree = [&](Eigen::Matrix3Xd& x, const Eigen::VectorXd& d, double s) {
+    for (int i = 0; i < ndof; ++i)
+      if (freeOf[i] >= 0) x.data()[i] += s * d[freeOf[i]];
+  };
+  auto energy = [&](double lam, const Eigen::Matrix3Xd& x) {
+    return model.strainEnergy(x) - lam * (dofs.load.array() * x.array()).sum();
+  };
+  auto factorAt = [&](const Eigen::Matrix3Xd& x) {
+    auto t0 = Clock::now();
+    T.assemble(x);
+    tm.assemble += since(t0);
+    t0 = Clock::now();
+    const bool ok = solver.factorize(T.matrix());
+    tm.factorize += since(t0);
+    return ok;
+  };
+  auto solveK = [&](const Eigen::VectorXd& b) {
+    const auto t0 = Clock::now();
+    Eigen::VectorXd x = solver.solve(b);
+    tm.solve += since(t0);
+    return x;
+  };
+  const double extent = (model.referencePositions().rowwise().maxCoeff() - model.referencePositions().rowwise().minCoeff()).maxCoeff();
+  // Absolute force floor: the nodal force of a 1e-6 strain on a typical element, so that a
+  // problem with no load at all is recognised as converged.
+  double modulus = 0;
+  for (const auto& r : model.regions()) modulus = std::max(modulus, smallStrainModuli(r.material).pWave());
+  const double hTypical = std::cbrt(model.elementVolume(model.elementCount() / 2));
+  const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
+
+  double lam = 0, dlam = 1.0 / std::max(1, opt.initialLoadSteps);
+  int iterations = 0, steps = 0;
+  double lastDu = 0, lastR = 0;
+  SolveStatus status = SolveStatus::Converged;
+  int inverted = -1;
+  while (lam < 1.0) {
+    const double target = std::min(1.0, lam + dlam);
+    const Eigen::Matrix3Xd uStart = u;
+    bool ok = true, converged = false;
+    inverted = -1;  // an element that inverted in a trial state of this attempt
+    int it = 0;
+    // --- tangent predictor ---
+    Eigen::Matrix3Xd dc = Eigen::Matrix3Xd::Zero(3, N);
+    for (int i : dofs.constrainedDofs) dc.data()[i] = (target - lam) * dofs.value.data()[i];
+    ForceCheck chk = force(u, f);
+    ok = chk.invertedElement < 0 && factorAt(u);
+    if (ok) {
+      Eigen::VectorXd rhs = residual(target, f);
+      const double dcMax = dc.cwiseAbs().maxCoeff();
+      if (dcMax > 0) {  // K_fc δu_c by a central difference of f_int along δu_c
+        const double h = 1e-7 * extent / dcMax;
+        force(u + h * dc, fp);
+        force(u - h * dc, fm);
+        // residual(0, ·) = −f_int,f, so (f_int(u+hδc) − f_int(u−hδc))_f = residual(0, fm) − residual(0, fp)
+        rhs -= (residual(0.0, fm) - residual(0.0, fp)) / (2 * h);
+      }
+      const Eigen::VectorXd du = solveK(rhs);
+      // move constrained DOFs, then free DOFs; back off if the predictor inverts an element
+      double s = 1.0;
+      for (int k = 0; k <= opt.maxLineSearchHalvings; ++k, s *= 0.5) {
+        Eigen::Matrix3Xd trial = u + dc;
+        addFree(trial, du, s);
+        chk = force(trial, f);
+        if (chk.invertedElement < 0 && f.allFinite()) {
+          u = trial;
+          lastDu = s * du.cwiseAbs().maxCoeff();
+          break;
+        }
+        if (chk.invertedElement >= 0) inverted = chk.invertedElement;
+        if (k == opt.maxLineSearchHalvings) {
+          ok = false;
+          inverted = chk.invertedElement;
+        }
+      }
+    } else if (chk.invertedElement >= 0) {
+      inverted = chk.invertedElement;
+    }
+    // --- Newton iterations at λ = target ---
+    while (ok && it < opt.maxIterationsPerStep) {
+      const Eigen::VectorXd r = residual(target, f);
+      double scale = std::max(target * dofs.load.cwiseAbs().maxCoeff(), f.cwiseAbs().maxCoeff());
+      scale = std::max(scale, forceFloor);
+      lastR = r.size() ? r.cwiseAbs().maxCoeff() : 0.0;
+      if (lastR <= opt.residualTolerance * scale && (it > 0 || lastR <= 1e-13 * scale) &&
+          (lastDu <= opt.displacementTolerance || lastR <= 1e-13 * scale)) {
+        converged = true;
+        break;
+      }
+      if (!factorAt(u)) {
+        ok = false;
+        break;
+      }
+      const Eigen::VectorXd du = solveK(r);
+      ++it;
+      // line search: full step if it reduces the residual; else Armijo on the energy
+      const double slope = -r.dot(du);
+      Eigen::Matrix3Xd trial = u;
+      addFree(trial, du, 1.0);
+      chk = force(trial, f);
+      if (chk.invertedElement >= 0) inverted = chk.invertedElement;
+      bool accepted = chk.invertedElement < 0 && f.allFinite() && residual(target, f).norm() < r.norm();
+      double s = 1.0;
+      if (!accepted) {
+        const double phi0 = energy(target, u);
+        for (int k = 0; k < opt.maxLineSearchHalvings && !accepted; ++k) {
+          if (k > 0) {
+            s *= 0.5;
+            trial = u;
+            addFree(trial, du, s);
+            chk = force(trial, f);
+          }
+          if (chk.invertedElement >= 0) inverted = chk.invertedElement;
+          if (chk.invertedElement >= 0 || !f.allFinite()) continue;
+          accepted = slope < 0 ? energy(target, trial) <= phi0 + 1e-4 * s * slope : true;
+        }
+      }
+      if (!accepted) {
+        ok = false;
+        break;
+      }
+      u = trial;
+      lastDu = s * du.cwiseAbs().maxCoeff();
+      if (opt.verbose)
+        std::fprintf(stderr, "Newton λ=%.4f it %d: |r| %.3e (scale %.3e), |du| %.3e, s %.3g\n", target, it, lastR, scale,
+                     lastDu, s);
+    }
+    iterations += it;
+    if (converged) {
+      lam = target;
+      ++steps;
+      if (it <= 4) dlam = std::min(1.0, dlam * 2);
+    } else {
+      u = uStart;
+      dlam *= 0.5;
+      if (dlam < opt.minLoadIncrement) {
+        // Failing because trial states invert elements: the load drives an element to inversion.
+        status = inverted >= 0 ? SolveStatus::InvertedElement : (ok ? SolveStatus::MaxIterations : SolveStatus::Diverged);
+        break;
+      }
+    }
+  }
+  rep.status = status;
+  rep.iterations = iterations;
+  rep.errorEstimate = lastDu;
+  {
+    const ForceCheck c = force(u, f);
+    rep.minJ = c.minJ;
+    const Eigen::VectorXd r = residual(status == SolveStatus::Converged ? 1.0 : lam, f);
+    rep.residual = r.size() ? r.cwiseAbs().maxCoeff() : 0.0;
+  }
+  if (status == SolveStatus::InvertedElement && inverted >= 0) {
+    rep.invertedElement = inverted;
+    const Eigen::VectorXi n = model.elementNodes(inverted);
+    rep.invertedPosition.setZero();
+    for (int a = 0; a < 4; ++a) rep.invertedPosition += model.referencePositions().col(n[a]) / 4;
+  }
+  rep.timings.push_back({"assemble", tm.assemble});
+  rep.timings.push_back({"factorize", tm.factorize});
+  rep.timings.push_back({"solve", tm.solve});
+  rep.timings.push_back({"force", tm.force});
+  std::ostringstream os;
+  os << "Newton: " << toString(status) << " after " << iterations << " iterations in " << steps
+     << " load steps (reached load " << lam << "), last |du| " << lastDu << " mm, residual " << rep.residual
+     << " uN, min J " << rep.minJ << ", " << solver.name();
+  rep.message = os.str();
+  if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
+  return rep;
+}
+
+}  // namespace brainshift

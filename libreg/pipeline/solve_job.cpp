@@ -1,0 +1,137 @@
+#include "pipeline/solve_job.h"
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "core/units.h"
+#include "fem/boundary_conditions.h"
+#include "fem/dynamic_relaxation.h"
+#include "fem/fe_model.h"
+#include "image/image_io.h"
+#include "mesh/image_mesher.h"
+#include "mesh/mesh_io.h"
+#include "pipeline/result_fields.h"
+
+namespace brainshift {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+TetFormulation formulationOf(const std::string& element) {
+  if (element == "linear") return TetFormulation::Linear;
+  if (element == "quadratic") return TetFormulation::Quadratic;
+  return TetFormulation::NodalAveragedPressure;
+}
+
+nlohmann::json toJson(const SolveJobReport& r) {
+  nlohmann::json phases = nlohmann::json::object(), stages = nlohmann::json::object();
+  for (const auto& p : r.solve.timings) phases[p.name] = p.seconds;
+  for (const auto& p : r.stages) stages[p.name] = p.seconds;
+  nlohmann::json j = {
+      {"status", toString(r.solve.status)},
+      {"converged", r.solve.converged()},
+      {"message", r.solve.message},
+      {"solver", r.solver},
+      {"element", r.element},
+      {"iterations", r.solve.iterations},
+      {"error_estimate_mm", r.solve.errorEstimate},
+      {"residual_uN", r.solve.residual},
+      {"min_J", r.solve.minJ},
+      {"max_displacement_mm", r.maxDisplacementMm},
+      {"nodes", r.nodes},
+      {"tets", r.tets},
+      {"boundary_conditions", r.conditions},
+      {"solver_phases_s", phases},
+      {"stages_s", stages},
+      {"files", r.written}};
+  if (r.solve.invertedElement >= 0)
+    j["inverted_element"] = {{"id", r.solve.invertedElement},
+                             {"reference_centroid_lps_mm",
+                              {r.solve.invertedPosition[0], r.solve.invertedPosition[1], r.solve.invertedPosition[2]}}};
+  return j;
+}
+
+}  // namespace
+
+SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outDir, bool verbose) {
+  SolveJobReport rep;
+  auto t = Clock::now();
+  TetMesh mesh = scene.mesh.file.empty() ? meshLabelImage(readLabelImage(scene.mesh.labelmap), scene.mesh.meshing)
+                                         : readMeshVtu(scene.mesh.file);
+  rep.stages.push_back({"mesh", since(t)});
+  rep.nodes = mesh.nodeCount();
+  rep.tets = mesh.tetCount();
+
+  t = Clock::now();
+  const SceneLoads loads = resolveScene(scene, mesh);
+  rep.conditions = loads.summary;
+  if (!loads.contactSurface.empty())
+    throw InputError(scene.source.string() +
+                     ": boundary_conditions: 'contact' is parsed but not yet supported by the solvers");
+  std::vector<RegionMaterial> regions;
+  for (const auto& m : scene.materials)
+    for (int l : m.labels) regions.push_back({l, m.material, units::densityFromKgPerM3(m.densityKgM3)});
+  FeModelOptions mo;
+  mo.formulation = formulationOf(scene.solver.element);
+  mo.threads = scene.solver.threads;
+  const FeModel model(mesh, regions, mo);
+  BoundaryConditions bc;
+  bc.fixedNodes = loads.fixed;
+  for (std::size_t k = 0; k < loads.prescribedIds.size(); ++k)
+    bc.prescribed.push_back({loads.prescribedIds[k], loads.prescribedU.col(static_cast<Eigen::Index>(k)), {true, true, true}});
+  for (int i = 0; i < mesh.nodeCount(); ++i)
+    if (!loads.nodalForce.col(i).isZero(0)) bc.forces.push_back({i, loads.nodalForce.col(i)});
+  bc.gravity = loads.gravity;
+  rep.stages.push_back({"setup", since(t)});
+
+  t = Clock::now();
+  Eigen::Matrix3Xd u;
+  rep.solver = scene.solver.type;
+  rep.element = scene.solver.element;
+  if (scene.solver.type == "dynamic-relaxation") {
+    DynamicRelaxationOptions o;
+    o.tolerance = scene.solver.toleranceMm;
+    if (scene.solver.maxIterations > 0) o.maxIterations = scene.solver.maxIterations;
+    o.verbose = verbose;
+    rep.solve = solveDynamicRelaxation(model, bc, u, o);
+  } else {
+    throw InputError(scene.source.string() + ": solver.type: '" + scene.solver.type +
+                     "' is not available in this build yet (use dynamic-relaxation)");
+  }
+  rep.stages.push_back({"solve", since(t)});
+
+  t = Clock::now();
+  std::error_code ec;
+  std::filesystem::create_directories(outDir, ec);
+  if (ec) throw OutputError("cannot create output directory " + outDir.string() + ": " + ec.message());
+  const Eigen::Matrix3Xd uv = u.leftCols(mesh.nodeCount());  // vertices (quadratic: drop midside nodes)
+  rep.maxDisplacementMm = uv.colwise().norm().maxCoeff();
+  auto resolveOut = [&](const std::string& p) {
+    const std::filesystem::path path(p);
+    return path.is_absolute() ? path : outDir / path;
+  };
+  if (rep.solve.converged()) {
+    const TetResultFields f = computeTetFields(mesh, uv, scene.materials);
+    MeshFields fields;
+    fields.point.push_back({"displacement", uv});
+    fields.cell.push_back({"J", f.J.transpose()});
+    fields.cell.push_back({"green_strain", f.green});
+    fields.cell.push_back({"cauchy_stress", f.cauchy});
+    const auto resultPath = resolveOut(scene.outputs.result);
+    writeMeshVtu(mesh, resultPath, fields);
+    rep.written.push_back(resultPath.string());
+  }
+  const auto reportPath = resolveOut(scene.outputs.report);
+  rep.written.push_back(reportPath.string());
+  rep.stages.push_back({"write", since(t)});
+  const nlohmann::json j = toJson(rep);
+  writeAtomically(reportPath, [&](const std::filesystem::path& tmp) { std::ofstream(tmp) << j.dump(2) << "\n"; });
+  return rep;
+}
+
+}  // namespace brainshift

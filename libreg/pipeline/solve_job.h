@@ -1,0 +1,30 @@
+#pragma once
+// `brainshift solve`: scene → mesh → FE model → static solve → result.vtu + solve.json.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fem/solve_report.h"
+#include "pipeline/scene.h"
+
+namespace brainshift {
+
+/// What a solve job did, for solve.json and the CLI.
+struct SolveJobReport {
+  SolveReport solve;                     ///< the solver's report (status, iterations, error, min J, phases)
+  std::string solver;                    ///< solver used
+  std::string element;                   ///< element formulation used
+  int nodes = 0;                         ///< mesh nodes
+  int tets = 0;                          ///< mesh tets
+  double maxDisplacementMm = 0;          ///< max |u| at the returned state
+  std::vector<std::string> conditions;   ///< one line per boundary condition: what it selected
+  std::vector<PhaseTime> stages;         ///< wall time of mesh, setup, solve, write
+  std::vector<std::string> written;      ///< files written
+};
+
+/// Runs the scene and writes its outputs into `outDir` (created if missing), each file
+/// atomically. solve.json is always written; result.vtu only when the solve converged, so a
+/// failed solve never leaves a result that looks valid. Throws InputError on bad input.
+SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outDir, bool verbose);
+
+}  // namespace brainshift

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include "fem/dynamic_relaxation.h"
+#include "fem_test_util.h"
+#include "materials/uniaxial.h"
+#include "uniaxial_block.h"
+
+using namespace brainshift;
+using namespace brainshift::test;
+
+namespace {
+// Near-incompressible (κ = 500 μ) versions of the three brain models.
+struct Case {
+  const char* name;
+  Material material;
+  double (*closedForm)(double);
+};
+std::vector<Case> cases() {
+  return {{"neo-Hookean", NeoHookean(1000, 5e5), [](double l) { return neoHookeanUniaxial(1000, l); }},
+          {"Ogden", Ogden({{400, -4.7}}, 2e5), [](double l) { return ogdenUniaxial({{400, -4.7}}, l); }},
+          {"bi-modular", Bimodular(600, 300, 2.25e5), [](double l) { return bimodularUniaxial(1800, 900, l); }}};
+}
+}  // namespace
+
+// A block free to contract laterally reproduces the incompressible closed forms within 1 %
+// for stretches 0.6–1.4 (the near-incompressible κ costs < 0.3 %).
+TEST(DynamicRelaxation, UniaxialBlockReproducesClosedForms) {
+  double worst = 0;
+  for (const Case& c : cases())
+    for (double l : {0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4}) {
+      const UniaxialBlock b = uniaxialBlock(3, 10.0, l);
+      const FeModel model(b.mesh, {{1, c.material, 1e-6}});
+      Eigen::Matrix3Xd u;
+      DynamicRelaxationOptions opt;
+      opt.tolerance = 2e-5;  // κ = 500 μ: 2e-5 mm of lateral error is ~0.2 % of pressure
+      const SolveReport rep = solveDynamicRelaxation(model, b.bc, u, opt);
+      ASSERT_EQ(rep.status, SolveStatus::Converged) << c.name << " stretch " << l << ": " << rep.message;
+      const double P = topNominalStress(model, b, u), ref = c.closedForm(l);
+      EXPECT_NEAR(P / ref, 1.0, 0.01) << c.name << " stretch " << l << ": P = " << P << ", closed form " << ref;
+      worst = std::max(worst, std::abs(P / ref - 1));
+      // the solution is homogeneous: lateral stretch equal everywhere
+      EXPECT_LT(rep.residual, 1e-3 * std::abs(ref));
+    }
+  std::printf("DR uniaxial block: worst deviation from the closed forms %.3f %% (lambda 0.6-1.4)\n", 100 * worst);
+}
+
+TEST(DynamicRelaxation, ZeroLoadGivesZeroDisplacement) {
+  const TetMesh mesh = jitteredBox(3);
+  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.49), 1e-6}});
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.X(2, n) < 1e-9) bc.fixedNodes.push_back(n);
+  Eigen::Matrix3Xd u;
+  const SolveReport rep = solveDynamicRelaxation(model, bc, u);
+  EXPECT_EQ(rep.status, SolveStatus::Converged) << rep.message;
+  EXPECT_LT(u.cwiseAbs().maxCoeff(), 1e-12);  // rounding of P(I) only
+  EXPECT_LT(rep.errorEstimate, 1e-12);
+}
+
+TEST(DynamicRelaxation, TimeStepAboveCriticalIsDiverged) {
+  const UniaxialBlock b = uniaxialBlock(3, 10.0, 1.2);
+  const FeModel model(b.mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.49), 1e-6}});
+  // The element bound is conservative (scale 1.5 may still be stable); far above it the
+  // iteration must blow up and be caught before anything non-finite is returned.
+  for (double scale : {3.0, 10.0, 100.0}) {
+    DynamicRelaxationOptions opt;
+    opt.timeStepScale = scale;
+    Eigen::Matrix3Xd u;
+    const SolveReport rep = solveDynamicRelaxation(model, b.bc, u, opt);
+    EXPECT_EQ(rep.status, SolveStatus::Diverged) << "scale " << scale << ": " << rep.message;
+    EXPECT_TRUE(u.allFinite());
+    EXPECT_LT(u.cwiseAbs().maxCoeff(), 100.0);
+  }
+}
+
+TEST(DynamicRelaxation, ElementDrivenToInversionIsReported) {
+  const TetMesh mesh = jitteredBox(4, 2.0);
+  const int node = 2 + 5 * (2 + 5 * 2);  // interior node (2,2,2) of the 5×5×5 grid
+  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}});
+  BoundaryConditions bc;  // whole surface fixed; the node is pulled out through it
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if ((mesh.X.col(n).array() < 1e-9).any() || (mesh.X.col(n).array() > 8 - 1e-9).any()) bc.fixedNodes.push_back(n);
+  PrescribedDisplacement p;
+  p.node = node;
+  p.u = Eigen::Vector3d(6.0, 0, 0);  // from x = 4 to x = 10, outside the 8 mm box
+  bc.prescribed.push_back(p);
+  Eigen::Matrix3Xd u;
+  const SolveReport rep = solveDynamicRelaxation(model, bc, u);
+  ASSERT_EQ(rep.status, SolveStatus::InvertedElement) << rep.message;
+  ASSERT_GE(rep.invertedElement, 0);
+  // the inverted element lies on the pulled node's path from (4,4,4) to (10,4,4)
+  ASSERT_TRUE(rep.invertedPosition.allFinite());
+  EXPECT_LT((rep.invertedPosition - Eigen::Vector3d(rep.invertedPosition.x(), 4, 4)).norm(), 3.0);
+  EXPECT_GT(rep.invertedPosition.x(), 3.0);
+  EXPECT_TRUE(u.allFinite());
+  EXPECT_GT(rep.minJ, 0.0);  // the returned state is the last uninverted one
+  std::printf("%s\n", rep.message.c_str());
+}

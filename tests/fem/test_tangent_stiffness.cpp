@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "fem/tangent_stiffness.h"
+#include "fem_test_util.h"
+
+using namespace brainshift;
+using namespace brainshift::test;
+
+// K v equals the directional derivative of f_int (central differences) on the free DOFs,
+// for every formulation, with two regions (nodal averaging patches cross the interface),
+// and K is the lower triangle of a symmetric matrix.
+TEST(TangentStiffness, IsTheDerivativeOfTheInternalForce) {
+  TetMesh mesh = jitteredBox(3);
+  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;
+  const std::vector<std::vector<RegionMaterial>> materialSets{
+      {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}, {2, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1e-6}},
+      {{1, Ogden::fromYoungPoisson(1200, -4.7, 0.45), 1e-6}, {2, LinearElastic::fromYoungPoisson(500, 0.3), 1e-6}}};
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N01;
+  for (TetFormulation f : allFormulations())
+    for (const auto& regs : materialSets) {
+      const FeModel model(mesh, regs, {f, 0});
+      BoundaryConditions bc;
+      for (int n = 0; n < mesh.nodeCount(); ++n)
+        if (mesh.X(2, n) < 1e-9) bc.fixedNodes.push_back(n);
+      const DofConstraints dofs = resolveBoundaryConditions(model, bc);
+      TangentStiffness T(model, dofs);
+      Eigen::Matrix3Xd u(3, model.nodeCount()), v(3, model.nodeCount());
+      for (int i = 0; i < u.size(); ++i) {
+        u.data()[i] = dofs.constrained.data()[i] ? 0.0 : 0.03 * N01(rng);
+        v.data()[i] = dofs.constrained.data()[i] ? 0.0 : N01(rng);
+      }
+      T.assemble(u);
+      const Eigen::SparseMatrix<double>& L = T.matrix();
+      const Eigen::SparseMatrix<double> K = L.selfadjointView<Eigen::Lower>();
+      Eigen::VectorXd vf(T.freeCount());
+      for (int i = 0; i < u.size(); ++i)
+        if (T.freeIndex()[i] >= 0) vf[T.freeIndex()[i]] = v.data()[i];
+      const Eigen::VectorXd Kv = K * vf;
+      ForceWorkspace ws = model.makeWorkspace();
+      Eigen::Matrix3Xd fp, fm;
+      const double h = 1e-6;
+      model.internalForce(u + h * v, fp, ws);
+      model.internalForce(u - h * v, fm, ws);
+      Eigen::VectorXd fd(T.freeCount());
+      for (int i = 0; i < u.size(); ++i)
+        if (T.freeIndex()[i] >= 0) fd[T.freeIndex()[i]] = (fp.data()[i] - fm.data()[i]) / (2 * h);
+      EXPECT_LT((Kv - fd).cwiseAbs().maxCoeff(), 1e-6 * fd.cwiseAbs().maxCoeff()) << formulationName(f);
+    }
+}

@@ -2,6 +2,8 @@
 # ITK is needed there too: CGAL smooths label weights with ITK Gaussian filters.
 add_library(reg_mesh STATIC
   image_mesher.cpp
+  rigid_surface_aabb.cpp
+  surface_io.cpp
   surface_mesher.cpp
   mesh_quality.cpp
   mesh_io.cpp)

@@ -3,15 +3,9 @@
 #include <filesystem>
 
 #include "core/tet_mesh.h"
+#include "mesh/surface_io.h"
 
 namespace brainshift {
-
-/// Which coordinate system a surface file's points are in.
-enum class SurfaceSpace {
-  FromFile,  ///< the file's own tag (legacy .vtk header "SPACE=…", .vtp FieldData SPACE); LPS when untagged
-  LPS,       ///< force LPS
-  RAS,       ///< force RAS (converted to LPS by negating x and y)
-};
 
 /// TetGen quality switches.
 struct SurfaceMeshOptions {

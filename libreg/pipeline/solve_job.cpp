@@ -11,6 +11,7 @@
 #include "fem/boundary_conditions.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
+#include "fem/newton_solver.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
@@ -21,12 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-TetFormulation formulationOf(const std::string& element) {
-  if (element == "linear") return TetFormulation::Linear;
-  if (element == "quadratic") return TetFormulation::Quadratic;
-  return TetFormulation::NodalAveragedPressure;
-}
 
 nlohmann::json toJson(const SolveJobReport& r) {
   nlohmann::json phases = nlohmann::json::object(), stages = nlohmann::json::object();
@@ -58,6 +53,30 @@ nlohmann::json toJson(const SolveJobReport& r) {
 
 }  // namespace
 
+TetFormulation sceneFormulation(const Scene& scene) {
+  if (scene.solver.element == "linear") return TetFormulation::Linear;
+  if (scene.solver.element == "quadratic") return TetFormulation::Quadratic;
+  return TetFormulation::NodalAveragedPressure;
+}
+
+std::vector<RegionMaterial> sceneRegions(const Scene& scene) {
+  std::vector<RegionMaterial> regions;
+  for (const auto& m : scene.materials)
+    for (int l : m.labels) regions.push_back({l, m.material, units::densityFromKgPerM3(m.densityKgM3)});
+  return regions;
+}
+
+BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads) {
+  BoundaryConditions bc;
+  bc.fixedNodes = loads.fixed;
+  for (std::size_t k = 0; k < loads.prescribedIds.size(); ++k)
+    bc.prescribed.push_back({loads.prescribedIds[k], loads.prescribedU.col(static_cast<Eigen::Index>(k)), {true, true, true}});
+  for (Eigen::Index i = 0; i < loads.nodalForce.cols(); ++i)
+    if (!loads.nodalForce.col(i).isZero(0)) bc.forces.push_back({static_cast<int>(i), loads.nodalForce.col(i)});
+  bc.gravity = loads.gravity;
+  return bc;
+}
+
 SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outDir, bool verbose) {
   SolveJobReport rep;
   auto t = Clock::now();
@@ -73,20 +92,11 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   if (!loads.contactSurface.empty())
     throw InputError(scene.source.string() +
                      ": boundary_conditions: 'contact' is parsed but not yet supported by the solvers");
-  std::vector<RegionMaterial> regions;
-  for (const auto& m : scene.materials)
-    for (int l : m.labels) regions.push_back({l, m.material, units::densityFromKgPerM3(m.densityKgM3)});
   FeModelOptions mo;
-  mo.formulation = formulationOf(scene.solver.element);
+  mo.formulation = sceneFormulation(scene);
   mo.threads = scene.solver.threads;
-  const FeModel model(mesh, regions, mo);
-  BoundaryConditions bc;
-  bc.fixedNodes = loads.fixed;
-  for (std::size_t k = 0; k < loads.prescribedIds.size(); ++k)
-    bc.prescribed.push_back({loads.prescribedIds[k], loads.prescribedU.col(static_cast<Eigen::Index>(k)), {true, true, true}});
-  for (int i = 0; i < mesh.nodeCount(); ++i)
-    if (!loads.nodalForce.col(i).isZero(0)) bc.forces.push_back({i, loads.nodalForce.col(i)});
-  bc.gravity = loads.gravity;
+  const FeModel model(mesh, sceneRegions(scene), mo);
+  const BoundaryConditions bc = sceneBoundaryConditions(loads);
   rep.stages.push_back({"setup", since(t)});
 
   t = Clock::now();
@@ -99,9 +109,15 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     if (scene.solver.maxIterations > 0) o.maxIterations = scene.solver.maxIterations;
     o.verbose = verbose;
     rep.solve = solveDynamicRelaxation(model, bc, u, o);
+  } else if (scene.solver.type == "newton") {
+    NewtonOptions o;
+    if (scene.solver.loadSteps > 0) o.initialLoadSteps = scene.solver.loadSteps;
+    if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
+    o.verbose = verbose;
+    rep.solve = solveNewton(model, bc, u, o);
   } else {
-    throw InputError(scene.source.string() + ": solver.type: '" + scene.solver.type +
-                     "' is not available in this build yet (use dynamic-relaxation)");
+    throw InputError(scene.source.string() + ": solver: 'explicit' dynamics is not available yet "
+                     "(use dynamic-relaxation or newton)");
   }
   rep.stages.push_back({"solve", since(t)});
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "fem/boundary_conditions.h"
+#include "fem/fe_model.h"
 #include "fem/solve_report.h"
 #include "pipeline/scene.h"
 
@@ -21,6 +23,13 @@ struct SolveJobReport {
   std::vector<PhaseTime> stages;         ///< wall time of mesh, setup, solve, write
   std::vector<std::string> written;      ///< files written
 };
+
+/// The scene's materials as FE regions (densities converted to internal units).
+std::vector<RegionMaterial> sceneRegions(const Scene& scene);
+/// Resolved scene loads in the solvers' form.
+BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads);
+/// Element formulation named by scene.solver.element.
+TetFormulation sceneFormulation(const Scene& scene);
 
 /// Runs the scene and writes its outputs into `outDir` (created if missing), each file
 /// atomically. solve.json is always written; result.vtu only when the solve converged, so a

@@ -1,0 +1,85 @@
+// Solve benchmark (not a test): the default phantom's craniotomy scene (a 60 mm patch of
+// cortex sinking 8 mm, base fixed) meshed at several sizes and solved by dynamic
+// relaxation. Prints a table (ns per tet per internal-force pass, passes to converge, wall
+// time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fem/dynamic_relaxation.h"
+#include "fem/fe_model.h"
+#include "mesh/image_mesher.h"
+#include "phantom.h"
+#include "phantom_writer.h"
+#include "pipeline/scene.h"
+#include "pipeline/solve_job.h"
+
+using namespace brainshift;
+using Clock = std::chrono::steady_clock;
+
+static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+int main(int argc, char** argv) {
+  std::string csv = "bench_solve.csv";
+  std::vector<double> sizes{4, 3, 2};
+  double tolerance = 0.01;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) csv = argv[++i];
+    else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
+    else if (a == "--sizes" && i + 1 < argc) {
+      sizes.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
+    } else {
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]\n");
+      return 2;
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "brainshift_bench_solve";
+  const PhantomOptions po;
+  const PhantomCase ph = makePhantom(po);
+  writePhantomCase(ph, po, dir);
+  Scene scene = readScene(dir / "craniotomy_scene.json");
+  std::printf("craniotomy scene of the default phantom; bi-modular, averaged-pressure tets, DR tolerance %g mm\n\n", tolerance);
+  std::printf("%7s %8s %8s %8s %11s %8s %9s %8s %9s %7s\n", "size_mm", "nodes", "tets", "mesh_s", "ns/tet/pass",
+              "passes", "solve_s", "status", "max|u|mm", "min_J");
+  std::ofstream out(csv);
+  out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J\n";
+  for (double s : sizes) {
+    scene.mesh.meshing.sizeMm = s;
+    auto t = Clock::now();
+    const TetMesh mesh = meshLabelImage(ph.labels, scene.mesh.meshing);
+    const double tMesh = since(t);
+    const SceneLoads loads = resolveScene(scene, mesh);
+    FeModelOptions mo;
+    mo.formulation = sceneFormulation(scene);
+    const FeModel model(mesh, sceneRegions(scene), mo);
+    // Internal-force pass cost at a small non-trivial state.
+    Eigen::Matrix3Xd u = Eigen::Matrix3Xd::Random(3, model.nodeCount()) * 0.01, f(3, model.nodeCount());
+    ForceWorkspace ws = model.makeWorkspace();
+    model.internalForce(u, f, ws);
+    const int passes = 50;
+    t = Clock::now();
+    for (int k = 0; k < passes; ++k) model.internalForce(u, f, ws);
+    const double nsPerTet = since(t) / passes / model.elementCount() * 1e9;
+    DynamicRelaxationOptions o;
+    o.tolerance = tolerance;
+    t = Clock::now();
+    const SolveReport r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads), u, o);
+    const double tSolve = since(t);
+    const double maxU = u.colwise().norm().maxCoeff();
+    std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f\n", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
+                nsPerTet, r.iterations, tSolve, toString(r.status), maxU, r.minJ);
+    std::fflush(stdout);
+    out << s << ',' << mesh.nodeCount() << ',' << mesh.tetCount() << ',' << tMesh << ',' << nsPerTet << ','
+        << r.iterations << ',' << tSolve << ',' << toString(r.status) << ',' << r.errorEstimate << ',' << maxU << ','
+        << r.minJ << '\n';
+  }
+  std::printf("\nwrote %s\n", csv.c_str());
+  return 0;
+}

@@ -15,6 +15,7 @@ endif()
 
 add_library(reg_fem STATIC
   boundary_conditions.cpp
+  contact.cpp
   box_mesh.cpp
   dynamic_relaxation.cpp
   element_schedule.cpp

@@ -135,6 +135,11 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       maxDu = std::max(maxDu, w * std::abs(dNew));
       maxR = std::max(maxR, std::abs(r));
     }
+    // Contact nodes that crossed the rigid surface go back onto it (frictionless: the
+    // tangential part of their motion is kept).
+    // The error bound must see the increments after that correction.
+    if (opt.contact.surface && enforceContact(opt.contact, model.referencePositions(), u, du, threads) > 0)
+      maxDu = (du.array() * freeMask.array()).abs().maxCoeff();
     std::swap(f, fPrev);
     rep.residual = maxR;
     rep.minJ = chk.minJ;

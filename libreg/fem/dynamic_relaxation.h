@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "fem/boundary_conditions.h"
+#include "fem/contact.h"
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
 
@@ -20,6 +21,7 @@ struct DynamicRelaxationOptions {
   int recheckInterval = 200;  ///< steps between stable-step re-checks at the current deformation
   int estimateInterval = 10;  ///< steps per Rayleigh-quotient estimate of the lowest frequency
   bool verbose = false;       ///< progress on stderr
+  ContactConstraint contact;  ///< frictionless contact with a rigid surface (none when contact.surface is null)
 };
 
 /// Solves for the static displacement u (mm, 3×nodeCount; output only, starts from 0).

@@ -168,7 +168,14 @@ SceneBoundaryCondition parseCondition(const nlohmann::json& j, const std::string
   } else if (type == "gravity") {
     c.type = T::Gravity, c.value = o.vector3("acceleration_mm_s2");
   } else if (type == "contact") {
-    c.type = T::Contact, c.nodes = nodes(), c.file = existingFile(o, "surface_file", base);
+    c.type = T::Contact, c.nodes = nodes();
+    if (o.has("surface_file") == o.has("surface"))
+      o.fail("surface_file", "give exactly one of surface_file (a closed surface model) or surface: \"mesh_exterior\"");
+    if (o.has("surface_file")) {
+      c.file = existingFile(o, "surface_file", base);
+    } else if (o.string("surface") != "mesh_exterior") {
+      o.fail("surface", "the only built-in surface is \"mesh_exterior\" (the preop outline of the mesh)");
+    }
   } else {
     o.fail("type", "unknown boundary condition '" + type +
                        "' (fixed, displacement, displacement_file, force, pressure, gravity, contact)");
@@ -396,11 +403,15 @@ SceneLoads resolveScene(const Scene& scene, const TetMesh& mesh) {
         break;
       case T::Contact: {
         const NodeSet n = resolveSelector(c.nodes, mesh);
-        if (!L.contactSurface.empty() && L.contactSurface != c.file)
+        const bool exterior = c.file.empty();
+        if (L.hasContact && (exterior != L.contactMeshExterior || L.contactSurface != c.file))
           throw InputError(c.where + ": only one rigid contact surface per scene");
+        L.hasContact = true;
+        L.contactMeshExterior = exterior;
         L.contactSurface = c.file;
         L.contactNodes = uniteNodes(L.contactNodes, n);
-        line << c.where << ": frictionless contact of " << n.size() << " nodes with " << c.file.string();
+        line << c.where << ": frictionless contact of " << n.size() << " nodes with "
+             << (exterior ? std::string("the mesh exterior (preop outline)") : c.file.string());
         break;
       }
     }

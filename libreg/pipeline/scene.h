@@ -50,7 +50,7 @@ struct SceneBoundaryCondition {
   Eigen::Vector3d value = Eigen::Vector3d::Zero();  ///< Displacement mm; Force µN total (spread evenly); Gravity mm/s²
   double pressure = 0;                     ///< Pressure, Pa (positive pushes into the solid)
   int surfaceA = 0, surfaceB = 0;          ///< Pressure: facets between these labels
-  std::filesystem::path file;              ///< DisplacementFile: `id ux uy uz` lines; Contact: rigid surface (.vtp/.vtk/.stl)
+  std::filesystem::path file;              ///< DisplacementFile: `id ux uy uz` lines; Contact: rigid surface (.vtp/.vtk/.stl), empty = mesh exterior
   std::string where;                       ///< scene key path, for error messages
 };
 
@@ -99,8 +99,10 @@ struct SceneLoads {
   Eigen::Matrix3Xd prescribedU;             ///< 3×prescribedIds.size(), mm
   Eigen::Matrix3Xd nodalForce;              ///< 3×N external nodal forces (forces + pressure), µN
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration, mm/s²
-  NodeSet contactNodes;                     ///< nodes kept out of the rigid surface
-  std::filesystem::path contactSurface;     ///< rigid surface file (empty: no contact)
+  bool hasContact = false;                  ///< a contact condition is present
+  NodeSet contactNodes;                     ///< nodes kept inside the rigid surface (free nodes only)
+  std::filesystem::path contactSurface;     ///< rigid surface file, when not the mesh exterior
+  bool contactMeshExterior = false;         ///< the rigid surface is the mesh's own exterior (preop outline)
   std::vector<std::string> summary;         ///< one line per condition: what it selected
 };
 

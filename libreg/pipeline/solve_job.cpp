@@ -15,6 +15,8 @@
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
+#include "mesh/rigid_surface_aabb.h"
+#include "mesh/surface_io.h"
 #include "pipeline/result_fields.h"
 
 namespace brainshift {
@@ -89,9 +91,13 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   t = Clock::now();
   const SceneLoads loads = resolveScene(scene, mesh);
   rep.conditions = loads.summary;
-  if (!loads.contactSurface.empty())
-    throw InputError(scene.source.string() +
-                     ": boundary_conditions: 'contact' is parsed but not yet supported by the solvers");
+  std::unique_ptr<RigidSurface> skull;
+  if (loads.hasContact) {
+    if (scene.solver.type != "dynamic-relaxation")
+      throw InputError(scene.source.string() + ": boundary_conditions: contact is supported by the "
+                       "dynamic-relaxation solver only");
+    skull = makeRigidSurface(loads.contactMeshExterior ? exteriorSurface(mesh) : readSurface(loads.contactSurface));
+  }
   FeModelOptions mo;
   mo.formulation = sceneFormulation(scene);
   mo.threads = scene.solver.threads;
@@ -108,6 +114,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     o.tolerance = scene.solver.toleranceMm;
     if (scene.solver.maxIterations > 0) o.maxIterations = scene.solver.maxIterations;
     o.verbose = verbose;
+    o.contact = {skull.get(), loads.contactNodes};
     rep.solve = solveDynamicRelaxation(model, bc, u, o);
   } else if (scene.solver.type == "newton") {
     NewtonOptions o;

@@ -1,1 +1,1 @@
-brainshift_test(test_pipeline LABELS unit SOURCES test_scene.cpp test_result_fields.cpp LIBS reg_pipeline)
+brainshift_test(test_pipeline LABELS unit SOURCES test_scene.cpp test_result_fields.cpp test_contact.cpp LIBS reg_pipeline)

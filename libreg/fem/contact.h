@@ -1,0 +1,26 @@
+#pragma once
+// Frictionless contact of chosen nodes with a rigid closed surface (the skull), enforced
+// kinematically in explicit iterations (dynamic relaxation): a node that crossed the
+// surface is put back onto it and loses the outward normal part of its increment, so it
+// may slide along the surface but not leave its inside.
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/rigid_surface.h"
+
+namespace brainshift {
+
+/// Nodes kept inside a rigid surface.
+struct ContactConstraint {
+  const RigidSurface* surface = nullptr;  ///< closed, outward-oriented; not owned
+  std::vector<int> nodes;                 ///< node ids (free DOFs only)
+};
+
+/// For each contact node with x = X + u outside the surface (signed distance > 0):
+///   Δu ← Δu + (c − x),  u ← c − X  (c the closest surface point: Δu is the step actually taken),
+///   Δu ← Δu − max(0, Δu·n) n      (no outward momentum into the next step).
+/// Returns the number of nodes corrected. Parallel over nodes; allocation-free.
+int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
+                   Eigen::Matrix3Xd& du, int threads);
+
+}  // namespace brainshift

@@ -1,0 +1,63 @@
+// Frictionless rigid contact in dynamic relaxation: a block pushed 3 mm toward a rigid wall
+// 1 mm away stops at the wall, slides freely along it, and the wall pushes only normally.
+#include <gtest/gtest.h>
+
+#include "fem/box_mesh.h"
+#include "fem/dynamic_relaxation.h"
+#include "fem/fe_model.h"
+#include "mesh/rigid_surface_aabb.h"
+
+using namespace brainshift;
+
+namespace {
+// Closed outward box surface [lo, hi].
+TriangleSurface boxSurface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  TriangleSurface s;
+  s.V.resize(3, 8);
+  for (int i = 0; i < 8; ++i)
+    s.V.col(i) << ((i & 1) ? hi.x() : lo.x()), ((i >> 1) & 1 ? hi.y() : lo.y()), ((i >> 2) & 1 ? hi.z() : lo.z());
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  s.F.resize(3, 12);
+  for (int f = 0; f < 6; ++f) {
+    s.F.col(2 * f) << q[f][0], q[f][1], q[f][2];
+    s.F.col(2 * f + 1) << q[f][0], q[f][2], q[f][3];
+  }
+  return s;
+}
+}  // namespace
+
+TEST(Contact, BlockStopsAtARigidWallAndSlidesFreely) {
+  BoxMeshOptions bo;
+  bo.nx = bo.ny = bo.nz = 4;
+  const TetMesh mesh = boxMesh(bo);  // [0, 10]³
+  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}});
+  const auto wall = makeRigidSurface(boxSurface({-5, -5, -5}, {11, 15, 15}));
+  BoundaryConditions bc;
+  std::vector<int> face;
+  for (int i = 0; i < mesh.nodeCount(); ++i) {
+    if (mesh.X(0, i) < 1e-9) bc.prescribed.push_back({i, Eigen::Vector3d(3, 0, 0), {true, true, true}});
+    if (mesh.X(0, i) > 10 - 1e-9) face.push_back(i);
+  }
+  DynamicRelaxationOptions o;
+  o.tolerance = 1e-5;
+  o.contact = {wall.get(), face};
+  Eigen::Matrix3Xd u;
+  const SolveReport r = solveDynamicRelaxation(model, bc, u, o);
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  const Eigen::Matrix3Xd x = mesh.X + u;
+  EXPECT_LE(x.row(0).maxCoeff(), 11 + 1e-9) << "a node went through the wall";
+  for (int i : face) EXPECT_NEAR(x(0, i), 11.0, 1e-6) << "contact node " << i << " not on the wall";
+  // Frictionless: the contact face expands laterally (Poisson) by sliding along the wall...
+  double yMin = 1e9, yMax = -1e9;
+  for (int i : face) yMin = std::min(yMin, x(1, i)), yMax = std::max(yMax, x(1, i));
+  EXPECT_GT(yMax - yMin, 10.05);
+  // ...and the wall's reaction (at equilibrium, the internal force of the contact nodes,
+  // f_int = reaction) is normal to it and pushes back along −x.
+  Eigen::Matrix3Xd f(3, model.nodeCount());
+  ForceWorkspace ws = model.makeWorkspace();
+  model.internalForce(u, f, ws);
+  double normal = 0, tangential = 0;
+  for (int i : face) normal += f(0, i), tangential = std::max(tangential, f.col(i).tail<2>().norm());
+  EXPECT_LT(normal, 0);
+  EXPECT_LT(tangential, 1e-3 * std::abs(normal)) << "tangential reaction " << tangential << " vs normal total " << normal;
+}

@@ -26,6 +26,7 @@ add_library(reg_fem STATIC
   quadratic_tet_mesh.cpp
   solve_report.cpp
   strain_energy.cpp
+  surface_load.cpp
   tangent_stiffness.cpp
   tet_shape.cpp)
 target_include_directories(reg_fem PUBLIC ${PROJECT_SOURCE_DIR}/libreg)

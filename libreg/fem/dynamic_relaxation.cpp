@@ -59,7 +59,8 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
 
   // --- setup: fictitious element densities so that λmax(M⁻¹K) ≤ 1 --------------------
   u.setZero(3, N);
-  Eigen::VectorXd rho = model.tangentNorm(u).cwiseProduct(model.stiffnessGeometry());
+  Eigen::VectorXd rho, need;
+  model.stiffnessBound(u, rho);
   Eigen::VectorXd mass;
   nodalMasses(model, rho, mass);
   const double lmax = 1.0;
@@ -70,24 +71,33 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   std::vector<double> sizes(static_cast<std::size_t>(M));
   for (int e = 0; e < M; ++e) sizes[e] = std::cbrt(6 * std::sqrt(2.0) * model.elementVolume(e));
   std::nth_element(sizes.begin(), sizes.begin() + M / 2, sizes.end());
-  const double h = sizes[M / 2] * (model.isQuadratic() ? 0.5 : 1.0);
+  const double h = sizes[M / 2] * (model.isQuadratic() ? 0.5 : 1.0);  // typical element size
   const double hMin = *std::min_element(sizes.begin(), sizes.end()) * (model.isQuadratic() ? 0.5 : 1.0);
   double lmin = std::clamp(std::pow(M_PI * h / (4 * L), 2.0), 1e-10, 0.25);
   Heavy hb = heavyBall(lmax, lmin, opt.timeStepScale);
+  // Ramp: one estimated lowest period, and slow enough that no prescribed node moves more
+  // than 2 % of the smallest element per step (the ramp's peak slope is 1.875).
+  const double maxPrescribed = dofs.value.cwiseAbs().maxCoeff();
   const int loadSteps =
-      opt.loadSteps > 0 ? opt.loadSteps : std::clamp(static_cast<int>(2 * M_PI / std::sqrt(lmin)), 50, 20000);
+      opt.loadSteps > 0 ? opt.loadSteps
+                        : std::clamp(std::max(static_cast<int>(2 * M_PI / std::sqrt(lmin)),
+                                              static_cast<int>(std::ceil(1.875 * maxPrescribed / (0.02 * hMin)))),
+                                     50, 20000);
 
   // Free-DOF mask and per-DOF inverse mass.
   Eigen::Matrix3Xd freeMask = (!dofs.constrained).cast<double>();
   Eigen::Matrix3Xd du = Eigen::Matrix3Xd::Zero(3, N), f = Eigen::Matrix3Xd::Zero(3, N), fPrev = f;
-  Eigen::Matrix3Xd checkpoint = u;
+  Eigen::Matrix3Xd checkpoint = u, lastChecked = u;
   Eigen::VectorXd invMass = mass.cwiseInverse();
   ForceWorkspace ws = model.makeWorkspace();
   rep.timings.push_back({"setup", since(tStart)});
 
   double num = 0, den = 0;       // Rayleigh-quotient accumulators
   int window = 0, below = 0, growth = 0;
-  std::vector<double> history;   // max|Δu| per step after the ramp
+  // max|Δu| of the last estimateInterval + 1 steps after the ramp (ring buffer)
+  const int Wn = std::max(1, opt.estimateInterval);
+  std::vector<double> history(static_cast<std::size_t>(Wn) + 1, 0.0);
+  long relaxSteps = 0;
   double err = INFINITY, prevMaxDu = 0;
   const auto tLoop = Clock::now();
   double tLoadEnd = 0, tCheck = 0;
@@ -170,13 +180,12 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
         num = den = 0;
         window = 0;
       }
-      history.push_back(maxDu);
-      const int Wn = opt.estimateInterval;
-      const std::size_t H = history.size();
+      history[relaxSteps % (Wn + 1)] = maxDu;
+      ++relaxSteps;
       if (maxDu == 0) {
         err = 0;
-      } else if (H > static_cast<std::size_t>(Wn)) {
-        const double old = history[H - 1 - Wn];
+      } else if (relaxSteps > Wn) {
+        const double old = history[relaxSteps % (Wn + 1)];  // max|Δu| Wn steps ago
         const double rateObs = old > 0 ? std::pow(maxDu / old, 1.0 / Wn) : 1.0;
         const double rate = std::max(rateObs, std::sqrt(hb.beta));
         err = rate < 1 ? rate / (1 - rate) * maxDu : INFINITY;
@@ -188,11 +197,15 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
         break;
       }
     }
-    // Stable-step re-check at the current deformation; checkpoint.
-    if (opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0) {
+    // Stable-step re-check at the current deformation (when it has changed by more than a
+    // tenth of the smallest element since the last one); checkpoint.
+    // During the ramp the deformation grows quickly: re-check five times over it.
+    const int interval = ramping ? std::max(10, std::min(opt.recheckInterval, loadSteps / 5)) : opt.recheckInterval;
+    if (interval > 0 && n > 0 && n % interval == 0 && (u - lastChecked).cwiseAbs().maxCoeff() > 0.1 * hMin) {
       const auto t0 = Clock::now();
       checkpoint = u;
-      const Eigen::VectorXd need = model.tangentNorm(u).cwiseProduct(model.stiffnessGeometry());
+      lastChecked = u;
+      model.stiffnessBound(u, need);
       bool changed = false;
       for (int e = 0; e < M; ++e)
         if (need[e] > rho[e]) {
@@ -204,10 +217,12 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
         invMass = mass.cwiseInverse();
       }
       tCheck += since(t0);
-      if (opt.verbose)
-        std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN%s\n", n,
-                     maxDu, err, lmin, maxR, changed ? ", masses increased" : "");
+    } else if (interval > 0 && n > 0 && n % interval == 0) {
+      checkpoint = u;
     }
+    if (opt.verbose && opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0)
+      std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN\n", n, maxDu,
+                   err, lmin, maxR);
   }
   const double tTotal = since(tLoop);
   if (tLoadEnd == 0) tLoadEnd = tTotal;

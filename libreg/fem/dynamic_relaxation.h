@@ -32,8 +32,9 @@ struct DynamicRelaxationOptions {
 ///   Δu^(n+1) = β Δu^n + α M⁻¹ (s_n f_ext − f_int(u^n)),   u^(n+1) = u^n + Δu^(n+1)
 ///   α = 4/(√λmax + √λmin)²,  β = ((√λmax − √λmin)/(√λmax + √λmin))²
 /// (central differences with damping c: α = 2Δt²/(2+cΔt), β = (2−cΔt)/(2+cΔt), optimal
-/// c = 2ω_min). Masses are scaled per element so that λmax(M_e⁻¹K_e) ≤ 1 from the element
-/// bound ‖∂P/∂F‖·(geometry) — every element then runs at the same, stable step — and are
+/// c = 2ω_min). Masses are scaled per element so that λmax(M_e⁻¹K_e) ≤ 1 by the element
+/// bound of FeModel::stiffnessBound (smallest-altitude-like geometry × dilatational and
+/// deviatoric moduli) — every element then runs at the same, stable step — and are
 /// increased when a re-check at the current deformation finds an element that stiffened
 /// or shrank (Ogden α = −4.7 in compression). λmin is re-estimated from the Rayleigh
 /// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed

@@ -94,7 +94,6 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
   d->schedule = buildElementSchedule(elems, d->elementRegion, d->nodeCount(), centroids, d->threads);
   d->kernelOf.assign(static_cast<std::size_t>(M), 0);
   for (int k = 0; k < M; ++k) d->kernelOf[d->schedule.order[k]] = k;
-  d->stiffnessGeometry.resize(M);
 
   if (!d->quadratic()) {
     auto& g = d->lin;
@@ -112,11 +111,6 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
       for (int a = 0; a < 3; ++a)
         for (int J = 0; J < 3; ++J) g.B[3 * a + J][k] = Binv(a, J);
       g.V0[k] = Dm.determinant() / 6.0;
-      // stiffness geometry: 4 λmax(Σ_a ∂N_a ∂N_aᵀ)
-      Eigen::Matrix3d S = Binv.transpose() * Binv;
-      const Eigen::Vector3d g0 = -Binv.colwise().sum().transpose();
-      S += g0 * g0.transpose();
-      d->stiffnessGeometry[t] = 4.0 * Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().maxCoeff();
       // (node, region) slots for nodal averaging
       const int r = d->elementRegion[t];
       for (int c = 0; c < 4; ++c) {
@@ -148,17 +142,27 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
       Eigen::Matrix<double, 4, 3> dL;
       dL.row(0) = -Binv.colwise().sum();
       dL.bottomRows<3>() = Binv;
-      double gamma = 0;
-      for (int q = 0; q < 4; ++q) {
-        g.dN[k][q] = quadraticShapeBaryGradient(quad.L[q]) * dL;
-        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-        for (int a = 0; a < 10; ++a)
-          S += g.dN[k][q].row(a).transpose() * g.dN[k][q].row(a) / (a < 4 ? kQuadMassVertex : kQuadMassEdge);
-        gamma += quad.w[q] * Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().maxCoeff();
-      }
-      d->stiffnessGeometry[t] = gamma;
+      for (int q = 0; q < 4; ++q) g.dN[k][q] = quadraticShapeBaryGradient(quad.L[q]) * dL;
     }
   }
+  // λmax(Σ_a ∂N_a ∂N_aᵀ / m_a) per element and quadrature point (stiffnessBound)
+  const int nq = d->quadratic() ? 4 : 1;
+  d->lmaxS.resize(static_cast<std::size_t>(M) * nq);
+  for (int k = 0; k < M; ++k)
+    for (int q = 0; q < nq; ++q) {
+      Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+      if (d->quadratic()) {
+        for (int a = 0; a < 10; ++a)
+          S += d->quad.dN[k][q].row(a).transpose() * d->quad.dN[k][q].row(a) / (a < 4 ? kQuadMassVertex : kQuadMassEdge);
+      } else {
+        Eigen::Matrix<double, 4, 3> D;
+        for (int a = 0; a < 3; ++a)
+          for (int J = 0; J < 3; ++J) D(a + 1, J) = d->lin.B[3 * a + J][k];
+        D.row(0) = -D.bottomRows<3>().colwise().sum();
+        S = 4.0 * D.transpose() * D;
+      }
+      d->lmaxS[static_cast<std::size_t>(k) * nq + q] = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().maxCoeff();
+    }
   data_ = d;
 }
 
@@ -169,7 +173,6 @@ const Eigen::Matrix3Xd& FeModel::referencePositions() const { return data_->X; }
 TetFormulation FeModel::formulation() const { return data_->formulation; }
 bool FeModel::isQuadratic() const { return data_->quadratic(); }
 const Eigen::Matrix2Xi& FeModel::edgeEnds() const { return data_->edgeEnds; }
-const Eigen::VectorXd& FeModel::stiffnessGeometry() const { return data_->stiffnessGeometry; }
 const std::vector<RegionMaterial>& FeModel::regions() const { return data_->regionsIn; }
 int FeModel::elementRegion(int e) const { return data_->elementRegion[e]; }
 

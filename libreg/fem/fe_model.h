@@ -78,13 +78,14 @@ class FeModel {
   /// Row-sum (linear) or HRZ (quadratic) lumped mass per node, g.
   Eigen::VectorXd lumpedMass() const;
 
-  /// Element-level bounds for explicit stability, per element in mesh order:
-  /// λmax(M_e⁻¹K_e) ≤ ‖∂P/∂F‖ · stiffnessGeometry(e) / ρ_e, with M_e the element's lumped
-  /// mass at density ρ_e (1/mm²).
-  const Eigen::VectorXd& stiffnessGeometry() const;
-  /// Frobenius norm of ∂P/∂F per element (mesh order) at displacement u, Pa, by central
-  /// differences of the element stress (the upper bound used for time-step checks).
-  Eigen::VectorXd tangentNorm(const Eigen::Matrix3Xd& u) const;
+  /// Explicit-stability bound per element (mesh order) at displacement u: β_e with
+  /// λmax(M_e⁻¹ K_e) ≤ β_e / ρ_e, M_e the element's lumped mass at density ρ_e (Pa/mm²).
+  /// With A = ∂P/∂F = κ cof F ⊗ cof F + A_r (the rank-one volumetric part split off),
+  ///   xᵀK_e x ≤ V0 [κ Σ_a |cof F ∂N_a|²/m_a + ‖A_r‖_F λmax(Σ_a ∂N_a ∂N_aᵀ/m_a)] xᵀM_e x/(ρ V0)
+  /// (Cauchy–Schwarz on the volumetric mode, which dominates for ν → 0.5; m_a the nodal
+  /// mass fractions; summed over quadrature points). A_r by one-sided differences of P.
+  /// `out` is resized to elementCount() if needed (no allocation otherwise).
+  void stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out) const;
   /// Nodes of element e (mesh order): 4 or 10 ids.
   Eigen::VectorXi elementNodes(int e) const;
   /// Reference volume of element e, mm³.

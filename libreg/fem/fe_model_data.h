@@ -53,7 +53,7 @@ struct FeModelData {
   int slotCount = 0;               ///< nodal averaging: (node, region) pairs
   std::vector<double> slotVolume;  ///< Σ V0 of the slot's elements, mm³
   std::vector<int> slotNode;       ///< node of each slot
-  Eigen::VectorXd stiffnessGeometry;  ///< mesh order, see FeModel::stiffnessGeometry()
+  std::vector<double> lmaxS;       ///< kernel order × quadrature point: λmax(Σ_a ∂N_a ∂N_aᵀ / m_a)
 
   bool quadratic() const {
     return formulation == TetFormulation::Quadratic || formulation == TetFormulation::QuadraticMeanDilatation;

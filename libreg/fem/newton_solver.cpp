@@ -22,11 +22,16 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // SPD direct solver with an indefinite fallback; the symbolic analysis is done once.
 class SparseSolver {
  public:
-  bool factorize(const Eigen::SparseMatrix<double>& K) {
+  /// Cholesky of K. When K is not positive definite (away from a stable equilibrium),
+  /// Cholesky of K + σ diag|K| with growing σ (a descent direction for the line search);
+  /// as a last resort, if allowIndefinite, LDLᵀ of K itself.
+  bool factorize(const Eigen::SparseMatrix<double>& K, bool allowIndefinite) {
+    shifted_ = false;
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (!useLdlt_) {
       if (!llt_) {
         llt_ = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>();
+        llt_->cholmod().print = 0;  // "not positive definite" is an expected outcome here
         llt_->analyzePattern(K);
       }
       llt_->factorize(K);
@@ -34,8 +39,25 @@ class SparseSolver {
         lastLlt_ = true;
         return true;
       }
+      for (double sigma : {1e-3, 1e-2, 1e-1, 1.0}) {
+        Eigen::SparseMatrix<double> Ks = K;  // lower triangle: the diagonal leads each column
+        for (int c = 0; c < Ks.outerSize(); ++c) {
+          double& d = Ks.valuePtr()[Ks.outerIndexPtr()[c]];
+          d += sigma * std::abs(d);
+        }
+        llt_->factorize(Ks);
+        if (llt_->info() == Eigen::Success) {
+          lastLlt_ = true;
+          shifted_ = true;
+          ++shifts_;
+          return true;
+        }
+      }
+      if (!allowIndefinite) return false;
+      useLdlt_ = true;  // K is indefinite (e.g. compressive geometric stiffness): LDLᵀ from now on
     }
 #endif
+    (void)allowIndefinite;
     if (!ldltAnalyzed_) {
       ldlt_.analyzePattern(K);
       ldltAnalyzed_ = true;
@@ -45,12 +67,15 @@ class SparseSolver {
     usedLdlt_ = true;
     return ldlt_.info() == Eigen::Success;
   }
+  int shifts() const { return shifts_; }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (lastLlt_) return llt_->solve(b);
 #endif
     return ldlt_.solve(b);
   }
+  /// Try the Cholesky factorisation again (K may be positive definite again at a new load step).
+  void preferCholesky() { useLdlt_ = false; }
   const char* name() const {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     return usedLdlt_ ? "CHOLMOD supernodal LLT + SimplicialLDLT fallback" : "CHOLMOD supernodal LLT";
@@ -64,7 +89,8 @@ class SparseSolver {
   std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> llt_;
 #endif
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
-  bool ldltAnalyzed_ = false, lastLlt_ = false, usedLdlt_ = false, useLdlt_ = false;
+  bool ldltAnalyzed_ = false, lastLlt_ = false, usedLdlt_ = false, useLdlt_ = false, shifted_ = false;
+  int shifts_ = 0;
 };
 
 struct Timers {
@@ -108,13 +134,17 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   auto energy = [&](double lam, const Eigen::Matrix3Xd& x) {
     return model.strainEnergy(x) - lam * (dofs.load.array() * x.array()).sum();
   };
+  double lam = 0, dlam = 1.0 / std::max(1, opt.initialLoadSteps);
   auto factorAt = [&](const Eigen::Matrix3Xd& x) {
     auto t0 = Clock::now();
     T.assemble(x);
     tm.assemble += since(t0);
     t0 = Clock::now();
-    const bool ok = solver.factorize(T.matrix());
+    // Away from a stable equilibrium K can be indefinite: first cut the load step; accept
+    // an indefinite factorisation only once the increment is already small.
+    const bool ok = solver.factorize(T.matrix(), dlam <= 1.0 / 32);
     tm.factorize += since(t0);
+    if (!ok && opt.verbose) std::fprintf(stderr, "Newton: tangent not positive definite (load increment %.4g)\n", dlam);
     return ok;
   };
   auto solveK = [&](const Eigen::VectorXd& b) {
@@ -131,7 +161,6 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   const double hTypical = std::cbrt(model.elementVolume(model.elementCount() / 2));
   const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
 
-  double lam = 0, dlam = 1.0 / std::max(1, opt.initialLoadSteps);
   int iterations = 0, steps = 0;
   double lastDu = 0, lastR = 0;
   SolveStatus status = SolveStatus::Converged;
@@ -141,6 +170,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     const Eigen::Matrix3Xd uStart = u;
     bool ok = true, converged = false;
     inverted = -1;  // an element that inverted in a trial state of this attempt
+    solver.preferCholesky();
+    double firstR = -1;  // residual at the first iteration of this attempt
+    int cuts = 0;        // consecutive line-search cuts below s = 1/4
     int it = 0;
     // --- tangent predictor ---
     Eigen::Matrix3Xd dc = Eigen::Matrix3Xd::Zero(3, N);
@@ -189,6 +221,12 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         converged = true;
         break;
       }
+      // Give up early on an attempt that does not converge (cheaper than a full budget).
+      if (firstR < 0) firstR = lastR;
+      if ((it >= 4 && lastR > firstR) || cuts >= 3) {
+        ok = false;
+        break;
+      }
       if (!factorAt(u)) {
         ok = false;
         break;
@@ -223,6 +261,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       }
       u = trial;
       lastDu = s * du.cwiseAbs().maxCoeff();
+      cuts = s < 0.25 ? cuts + 1 : 0;
       if (opt.verbose)
         std::fprintf(stderr, "Newton λ=%.4f it %d: |r| %.3e (scale %.3e), |du| %.3e, s %.3g\n", target, it, lastR, scale,
                      lastDu, s);
@@ -265,6 +304,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   os << "Newton: " << toString(status) << " after " << iterations << " iterations in " << steps
      << " load steps (reached load " << lam << "), last |du| " << lastDu << " mm, residual " << rep.residual
      << " uN, min J " << rep.minJ << ", " << solver.name();
+  if (solver.shifts()) os << " (" << solver.shifts() << " shifted factorisations)";
   rep.message = os.str();
   if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
   return rep;

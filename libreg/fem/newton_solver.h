@@ -27,7 +27,8 @@ struct NewtonOptions {
 /// that fails (no convergence, inversion, failed factorization) is retried with half the
 /// increment. K is factorised with CHOLMOD's supernodal Cholesky, falling back to
 /// Eigen's SimplicialLDLT when K is not positive definite. The returned u is always
-/// finite: the last converged load step on failure.
+/// finite: the last converged load step on failure. (Rigid contact is handled by dynamic
+/// relaxation only.)
 SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                         const NewtonOptions& options = {});
 

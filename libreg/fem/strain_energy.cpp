@@ -1,12 +1,14 @@
-// FeModel::strainEnergy and FeModel::tangentNorm: element-wise evaluations that are not
-// on the hot path (line searches, time-step checks, verification).
+// FeModel::strainEnergy and FeModel::stiffnessBound: element-wise evaluations that are
+// not on the hot path (line searches, time-step checks, verification).
 #include <omp.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "fem/fe_model.h"
 #include "fem/fe_model_data.h"
 #include "fem/linear_tet_kernel.h"
+#include "fem/tet_shape.h"
 #include "materials/isochoric_split.h"
 
 namespace brainshift {
@@ -81,43 +83,64 @@ double FeModel::strainEnergy(const Eigen::Matrix3Xd& u) const {
   return total;
 }
 
-Eigen::VectorXd FeModel::tangentNorm(const Eigen::Matrix3Xd& u) const {
+namespace {
+// One quadrature point of the stability bound: κ Σ_a |cof F ∂N_a|²/m_a + ‖A − κ cof⊗cof‖_F λmax(S).
+template <int K>
+double pointBound(const KernelMaterial& mat, double kappa, const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>& F,
+                  const Eigen::Matrix<double, K, 3>& D, const Eigen::Matrix<double, K, 1>& m, double lmaxS) {
+  // One-sided differences (relative error ~1e-6 is ample for a stability bound).
+  const double h = 1e-6;
+  Eigen::Matrix<double, 9, 9> A;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> P0;
+  std::visit([&](const auto& x) { kernel::pk1(x, F.data(), P0.data()); }, mat);
+  for (int c = 0; c < 9; ++c) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Fp = F, Pp;
+    Fp.data()[c] += h;
+    std::visit([&](const auto& x) { kernel::pk1(x, Fp.data(), Pp.data()); }, mat);
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> dP = (Pp - P0) / h;
+    A.col(c) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(dP.data());
+  }
+  const Eigen::Matrix3d Fc = F;
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> cof = Fc.determinant() * Fc.inverse().transpose();
+  const Eigen::Map<const Eigen::Matrix<double, 9, 1>> cv(cof.data());
+  A -= kappa * cv * cv.transpose();
+  double vol = 0;
+  for (int a = 0; a < K; ++a) vol += (Eigen::Matrix3d(cof) * D.row(a).transpose()).squaredNorm() / m[a];
+  return kappa * vol + A.norm() * lmaxS;
+}
+}  // namespace
+
+void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out) const {
   const FeModelData& d = *data_;
   const int M = d.elementCount();
-  Eigen::VectorXd out(M);
-  const double h = 1e-6;
+  if (out.size() != M) out.resize(M);
+  const TetQuadrature quad = tetQuadrature4();
+  Eigen::Matrix<double, 10, 1> mq;
+  mq.head<4>().setConstant(1.0 / 36.0);
+  mq.tail<6>().setConstant(4.0 / 27.0);
+  const Eigen::Vector4d ml = Eigen::Vector4d::Constant(0.25);
 #pragma omp parallel for schedule(static) num_threads(d.threads)
   for (int k = 0; k < M; ++k) {
     const KernelRegion& reg = d.regions[d.elementRegion[d.schedule.order[k]]];
-    const int nq = d.quadratic() ? 4 : 1;
-    double worst = 0;
-    for (int q = 0; q < nq; ++q) {
+    double bound = 0;
+    if (d.quadratic()) {
+      Eigen::Matrix<double, 3, 10> Ue;
+      for (int a = 0; a < 10; ++a) Ue.col(a) = u.col(d.quad.node[k][a]);
+      for (int q = 0; q < 4; ++q) {
+        const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F = Eigen::Matrix3d::Identity() + Ue * d.quad.dN[k][q];
+        bound += quad.w[q] * pointBound<10>(reg.material, reg.kappa, F, d.quad.dN[k][q], mq, d.lmaxS[4 * k + q]);
+      }
+    } else {
       Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
-      if (d.quadratic()) {
-        Eigen::Matrix<double, 3, 10> Ue;
-        for (int a = 0; a < 10; ++a) Ue.col(a) = u.col(d.quad.node[k][a]);
-        F = Eigen::Matrix3d::Identity() + Ue * d.quad.dN[k][q];
-      } else {
-        kernel::deformationGradient(d.lin, k, u.data(), F.data());
-      }
-      double sum = 0;
-      for (int c = 0; c < 9; ++c) {
-        Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Fp = F, Fm = F, Pp, Pm;
-        Fp.data()[c] += h;
-        Fm.data()[c] -= h;
-        std::visit(
-            [&](const auto& mat) {
-              kernel::pk1(mat, Fp.data(), Pp.data());
-              kernel::pk1(mat, Fm.data(), Pm.data());
-            },
-            reg.material);
-        sum += ((Pp - Pm) / (2 * h)).squaredNorm();
-      }
-      worst = std::max(worst, std::sqrt(sum));
+      kernel::deformationGradient(d.lin, k, u.data(), F.data());
+      Eigen::Matrix<double, 4, 3> D;
+      for (int a = 0; a < 3; ++a)
+        for (int J = 0; J < 3; ++J) D(a + 1, J) = d.lin.B[3 * a + J][k];
+      D.row(0) = -D.bottomRows<3>().colwise().sum();
+      bound = pointBound<4>(reg.material, reg.kappa, F, D, ml, d.lmaxS[k]);
     }
-    out[d.schedule.order[k]] = worst;
+    out[d.schedule.order[k]] = bound;
   }
-  return out;
 }
 
 }  // namespace brainshift

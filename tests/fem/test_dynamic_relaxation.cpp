@@ -23,11 +23,12 @@ std::vector<Case> cases() {
 }  // namespace
 
 // A block free to contract laterally reproduces the incompressible closed forms within 1 %
-// for stretches 0.6–1.4 (the near-incompressible κ costs < 0.3 %).
+// for stretches 0.6–1.4 (the near-incompressible κ costs < 0.5 %); the full sweep in steps
+// of 0.05 for both linear formulations is in test_uniaxial_sweep (label slow).
 TEST(DynamicRelaxation, UniaxialBlockReproducesClosedForms) {
   double worst = 0;
   for (const Case& c : cases())
-    for (double l : {0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4}) {
+    for (double l : {0.6, 0.8, 1.2, 1.4}) {
       const UniaxialBlock b = uniaxialBlock(3, 10.0, l);
       const FeModel model(b.mesh, {{1, c.material, 1e-6}});
       Eigen::Matrix3Xd u;
@@ -95,4 +96,21 @@ TEST(DynamicRelaxation, ElementDrivenToInversionIsReported) {
   EXPECT_TRUE(u.allFinite());
   EXPECT_GT(rep.minJ, 0.0);  // the returned state is the last uninverted one
   std::printf("%s\n", rep.message.c_str());
+}
+
+// Stability under the Ogden model's sharp stiffening (α = −4.7, tangent ≈ 27μ at 30 %
+// compression): 50 % and 60 % uniaxial compression converge — the stable step is
+// re-checked as elements compress — to the material-level uniaxial state.
+TEST(DynamicRelaxation, OgdenLargeCompressionConverges) {
+  const Material mat = Ogden::fromYoungPoisson(1200, -4.7, 0.49);
+  for (double l : {0.5, 0.4}) {
+    const UniaxialBlock b = uniaxialBlock(3, 10.0, l);
+    const FeModel model(b.mesh, {{1, mat, 1e-6}});
+    Eigen::Matrix3Xd u;
+    const SolveReport rep = solveDynamicRelaxation(model, b.bc, u);
+    ASSERT_EQ(rep.status, SolveStatus::Converged) << rep.message;
+    const double P = topNominalStress(model, b, u), ref = uniaxialStress(mat, l).nominalStress;
+    EXPECT_NEAR(P / ref, 1.0, 0.01) << "stretch " << l;
+    EXPECT_GT(rep.minJ, 0.5);
+  }
 }

@@ -1,10 +1,15 @@
-// Benchmark of the FE hot loop: nanoseconds per tet per internal-force pass, by material,
-// element formulation and thread count, on structured box meshes (jittered Kuhn tets).
-// Prints a table and writes CSV. Usage:
+// Benchmark of the FE core on structured box meshes (jittered Kuhn tets):
+//  1. the hot loop: nanoseconds per tet per internal-force pass, by material, element
+//     formulation and thread count;
+//  2. a craniotomy-like solve (bottom fixed, a 60 mm disc of the top sinking 8 mm,
+//     bi-modular ν = 0.49) with dynamic relaxation to 0.01 mm and, optionally, Newton.
+// Prints tables and writes CSV. Usage:
 //   bench_fem_force [--cells 22] [--passes 60] [--csv bench_fem_force.csv]
+//                   [--solve-csv bench_fem_solve.csv] [--solve-sizes 4,3] [--newton 0|1]
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -13,7 +18,9 @@
 #include <vector>
 
 #include "fem/box_mesh.h"
+#include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
+#include "fem/newton_solver.h"
 
 using namespace brainshift;
 
@@ -30,12 +37,15 @@ const char* formulationName(TetFormulation f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int cells = 22, passes = 60;
-  std::string csv = "bench_fem_force.csv";
+  int cells = 22, passes = 60, newton = 0;
+  std::string csv = "bench_fem_force.csv", solveCsv = "bench_fem_solve.csv", solveSizes = "4,3";
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--cells")) cells = std::stoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--passes")) passes = std::stoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--csv")) csv = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--solve-csv")) solveCsv = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--solve-sizes")) solveSizes = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--newton")) newton = std::stoi(argv[i + 1]);
     else { std::fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
   }
   BoxMeshOptions o;
@@ -74,5 +84,49 @@ int main(int argc, char** argv) {
             << s * 1e3 << '\n';
       }
   std::printf("\nCSV written to %s\n", csv.c_str());
+
+  // --- craniotomy-like solve on an 88 × 88 × 64 mm box --------------------------------
+  std::printf("\ncraniotomy-like solve: 88x88x64 mm box, base fixed, 60 mm top disc sinks 8 mm, bi-modular nu=0.49\n");
+  std::printf("%8s %8s %8s | %-16s %8s %10s %10s | %8s %10s\n", "size_mm", "tets", "nodes", "DR status", "steps",
+              "DR_s", "err_mm", "Newton_it", "Newton_s");
+  std::ofstream sout(solveCsv);
+  sout << "size_mm,tets,nodes,dr_status,dr_steps,dr_seconds,dr_error_mm,newton_iterations,newton_seconds,max_diff_mm\n";
+  std::size_t pos = 0;
+  while (pos < solveSizes.size()) {
+    const std::size_t comma = solveSizes.find(',', pos);
+    const double h = std::stod(solveSizes.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    pos = comma == std::string::npos ? solveSizes.size() : comma + 1;
+    BoxMeshOptions b;
+    b.nx = b.ny = static_cast<int>(std::lround(88 / h));
+    b.nz = static_cast<int>(std::lround(64 / h));
+    b.size = Eigen::Vector3d(88, 88, 64);
+    b.jitter = 0.15;
+    const TetMesh box = boxMesh(b);
+    const FeModel model(box, {{1, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1.04e-6}});
+    BoundaryConditions bc;
+    for (int n = 0; n < box.nodeCount(); ++n) {
+      const Eigen::Vector3d x = box.X.col(n);
+      if (x.z() < 1e-9) bc.fixedNodes.push_back(n);
+      if (x.z() > 64 - 1e-9 && std::hypot(x.x() - 44, x.y() - 44) <= 30)
+        bc.prescribed.push_back({n, Eigen::Vector3d(0, 0, -8), {false, false, true}});
+    }
+    Eigen::Matrix3Xd uD, uN;
+    const SolveReport rd = solveDynamicRelaxation(model, bc, uD);
+    double tn = 0, diff = NAN;
+    int itn = 0;
+    if (newton) {
+      const SolveReport rn = solveNewton(model, bc, uN);
+      tn = rn.seconds();
+      itn = rn.iterations;
+      diff = (uD - uN).colwise().norm().maxCoeff();
+    }
+    std::printf("%8.1f %8d %8d | %-16s %8d %10.2f %10.4f | %8d %10.2f   (DR phases:", h, box.tetCount(),
+                box.nodeCount(), toString(rd.status), rd.iterations, rd.seconds(), rd.errorEstimate, itn, tn);
+    for (const auto& p : rd.timings) std::printf(" %s %.2f", p.name.c_str(), p.seconds);
+    std::printf(")\n");
+    sout << h << ',' << box.tetCount() << ',' << box.nodeCount() << ',' << toString(rd.status) << ',' << rd.iterations
+         << ',' << rd.seconds() << ',' << rd.errorEstimate << ',' << itn << ',' << tn << ',' << diff << '\n';
+  }
+  std::printf("\nCSV written to %s\n", solveCsv.c_str());
   return 0;
 }

@@ -376,25 +376,20 @@ SceneLoads resolveScene(const Scene& scene, const TetMesh& mesh) {
         break;
       }
       case T::Pressure: {
-        // Facet a|b with outward normal n (from labels(0) into labels(1)): traction −p n on
-        // the side of labels(0); consistent nodal load −p A n / 3 per corner.
-        int facets = 0;
+        // Facets a|b push into label a: as stored (owned by a) with +p, reversed with −p.
+        std::vector<int> owned, reversed;
         for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f) {
           const int l0 = mesh.facetLabels(0, f), l1 = mesh.facetLabels(1, f);
-          double sign;
-          if (l0 == c.surfaceA && l1 == c.surfaceB) sign = 1;
-          else if (l0 == c.surfaceB && l1 == c.surfaceA) sign = -1;
-          else continue;
-          const Eigen::Vector3d x0 = mesh.X.col(mesh.facets(0, f)), x1 = mesh.X.col(mesh.facets(1, f)),
-                                x2 = mesh.X.col(mesh.facets(2, f));
-          const Eigen::Vector3d areaNormal = 0.5 * (x1 - x0).cross(x2 - x0);  // A n, mm²
-          for (int k = 0; k < 3; ++k) L.nodalForce.col(mesh.facets(k, f)) -= sign * c.pressure * areaNormal / 3.0;
-          ++facets;
+          if (l0 == c.surfaceA && l1 == c.surfaceB) owned.push_back(static_cast<int>(f));
+          else if (l0 == c.surfaceB && l1 == c.surfaceA) reversed.push_back(static_cast<int>(f));
         }
-        if (facets == 0)
+        if (owned.empty() && reversed.empty())
           throw InputError(c.where + ".surface: no facets between labels " + std::to_string(c.surfaceA) + " and " +
                            std::to_string(c.surfaceB));
-        line << c.where << ": pressure " << c.pressure << " Pa on " << facets << " facets (reference configuration)";
+        if (!owned.empty()) L.pressures.push_back({owned, c.pressure});
+        if (!reversed.empty()) L.pressures.push_back({reversed, -c.pressure});
+        line << c.where << ": pressure " << c.pressure << " Pa on " << owned.size() + reversed.size()
+             << " facets (dead load, reference configuration)";
         break;
       }
       case T::Gravity:

@@ -97,7 +97,10 @@ struct SceneLoads {
   NodeSet fixed;                            ///< nodes with u = 0
   std::vector<int> prescribedIds;           ///< nodes with a prescribed displacement (disjoint from fixed)
   Eigen::Matrix3Xd prescribedU;             ///< 3×prescribedIds.size(), mm
-  Eigen::Matrix3Xd nodalForce;              ///< 3×N external nodal forces (forces + pressure), µN
+  Eigen::Matrix3Xd nodalForce;              ///< 3×N external nodal forces of `force` conditions, µN
+  /// Pressure conditions: facet ids (mesh.facets) with the pressure on each, Pa, signed so
+  /// that it pushes into the facet's owning tet (labels(0) side); loads need the FE model.
+  std::vector<std::pair<std::vector<int>, double>> pressures;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration, mm/s²
   bool hasContact = false;                  ///< a contact condition is present
   NodeSet contactNodes;                     ///< nodes kept inside the rigid surface (free nodes only)

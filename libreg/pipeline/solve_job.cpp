@@ -12,6 +12,7 @@
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
+#include "fem/surface_load.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
@@ -68,13 +69,16 @@ std::vector<RegionMaterial> sceneRegions(const Scene& scene) {
   return regions;
 }
 
-BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads) {
+BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeModel& model, const TetMesh& mesh) {
   BoundaryConditions bc;
   bc.fixedNodes = loads.fixed;
   for (std::size_t k = 0; k < loads.prescribedIds.size(); ++k)
     bc.prescribed.push_back({loads.prescribedIds[k], loads.prescribedU.col(static_cast<Eigen::Index>(k)), {true, true, true}});
-  for (Eigen::Index i = 0; i < loads.nodalForce.cols(); ++i)
-    if (!loads.nodalForce.col(i).isZero(0)) bc.forces.push_back({static_cast<int>(i), loads.nodalForce.col(i)});
+  Eigen::Matrix3Xd f = Eigen::Matrix3Xd::Zero(3, model.nodeCount());
+  f.leftCols(loads.nodalForce.cols()) = loads.nodalForce;
+  for (const auto& [facets, p] : loads.pressures) f += pressureLoad(model, mesh, facets, p);
+  for (Eigen::Index i = 0; i < f.cols(); ++i)
+    if (!f.col(i).isZero(0)) bc.forces.push_back({static_cast<int>(i), f.col(i)});
   bc.gravity = loads.gravity;
   return bc;
 }
@@ -102,7 +106,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   mo.formulation = sceneFormulation(scene);
   mo.threads = scene.solver.threads;
   const FeModel model(mesh, sceneRegions(scene), mo);
-  const BoundaryConditions bc = sceneBoundaryConditions(loads);
+  const BoundaryConditions bc = sceneBoundaryConditions(loads, model, mesh);
   rep.stages.push_back({"setup", since(t)});
 
   t = Clock::now();

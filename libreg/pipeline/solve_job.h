@@ -26,8 +26,8 @@ struct SolveJobReport {
 
 /// The scene's materials as FE regions (densities converted to internal units).
 std::vector<RegionMaterial> sceneRegions(const Scene& scene);
-/// Resolved scene loads in the solvers' form.
-BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads);
+/// Resolved scene loads in the solvers' form (pressures become consistent nodal loads of `model`).
+BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeModel& model, const TetMesh& mesh);
 /// Element formulation named by scene.solver.element.
 TetFormulation sceneFormulation(const Scene& scene);
 

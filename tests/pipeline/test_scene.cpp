@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "pipeline/scene.h"
+#include "pipeline/solve_job.h"
 
 using namespace brainshift;
 namespace fs = std::filesystem;
@@ -134,13 +135,16 @@ TEST(Scene, ResolveSelectsNodesAndCatchesConflicts) {
     {"type": "displacement", "nodes": {"box": {"min": [-0.1, -0.1, -0.1], "max": [0.1, 1.1, 1.1]}}, "displacement_mm": [-1, 0, 0]},
     {"type": "pressure", "surface": [1, 0], "pressure_Pa": 100}
   ])");
-  const SceneLoads L = resolveScene(parse(j), mesh);
+  const Scene scene = parse(j);
+  const SceneLoads L = resolveScene(scene, mesh);
   EXPECT_EQ(L.fixed.size(), 4u);           // x = 2 face
   EXPECT_EQ(L.prescribedIds.size(), 4u);   // x = 0 face
   EXPECT_DOUBLE_EQ(L.prescribedU(0, 0), -1.0);
   // Pressure on the closed exterior of label 1 (5 faces, not the 1|4 interface): net force
   // = −p ∮ n dA over those faces = −p (−(face x=1 normal)) · 1 = +p ... along +x.
-  const Eigen::Vector3d net = L.nodalForce.rowwise().sum();
+  const FeModel model(mesh, sceneRegions(scene));
+  Eigen::Vector3d net = Eigen::Vector3d::Zero();
+  for (const auto& f : sceneBoundaryConditions(L, model, mesh).forces) net += f.f;
   EXPECT_NEAR(net.x(), 100.0, 1e-9);
   EXPECT_NEAR(net.y(), 0.0, 1e-9);
   EXPECT_NEAR(net.z(), 0.0, 1e-9);

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     DynamicRelaxationOptions o;
     o.tolerance = tolerance;
     t = Clock::now();
-    const SolveReport r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads), u, o);
+    const SolveReport r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
     const double tSolve = since(t);
     const double maxU = u.colwise().norm().maxCoeff();
     std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f\n", s, mesh.nodeCount(), mesh.tetCount(), tMesh,

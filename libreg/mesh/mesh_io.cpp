@@ -6,6 +6,7 @@
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkObject.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -109,6 +110,7 @@ void writeFacetsVtp(const TetMesh& mesh, const std::filesystem::path& path) {
 
 TetMesh readMeshVtu(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("mesh file not found: " + path.string());
+  vtkObject::GlobalWarningDisplayOff();  // a corrupt file is reported once, by us, naming it
   vtkNew<vtkXMLUnstructuredGridReader> r;
   if (!r->CanReadFile(path.c_str())) throw InputError("not a readable VTK XML unstructured grid: " + path.string());
   r->SetFileName(path.c_str());

@@ -4,6 +4,7 @@
 #include <vtkCleanPolyData.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
+#include <vtkObject.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataReader.h>
 #include <vtkSTLReader.h>
@@ -37,6 +38,7 @@ bool legacyHeaderSaysRas(const std::filesystem::path& path) {
 TriangleSurface readSurface(const std::filesystem::path& path, SurfaceSpace space) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("surface file not found: " + path.string());
   const std::string ext = path.extension().string();
+  vtkObject::GlobalWarningDisplayOff();  // a corrupt file is reported once, by us, naming it
   vtkSmartPointer<vtkPolyData> pd;
   bool ras = false;
   if (ext == ".vtp") {

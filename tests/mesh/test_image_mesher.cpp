@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_quality.h"
+#include "mesh_test_util.h"
 
 using namespace brainshift;
 
@@ -31,19 +32,6 @@ LabelImage balls(const Eigen::Matrix3d& direction, const Eigen::Vector3d& centre
   return img;
 }
 
-Eigen::Vector3d labelCentroid(const TetMesh& m, int label) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double v = 0;
-  for (int t = 0; t < m.tetCount(); ++t) {
-    if (m.labels[t] != label) continue;
-    const double vt = tetVolume(m, t);
-    Eigen::Vector3d ct = Eigen::Vector3d::Zero();
-    for (int a = 0; a < 4; ++a) ct += m.X.col(m.tets(a, t)) / 4;
-    c += vt * ct;
-    v += vt;
-  }
-  return c / v;
-}
 
 }  // namespace
 
@@ -66,8 +54,8 @@ TEST_P(BallMesh, LabelsVolumesOrientationAndPlace) {
   EXPECT_NEAR(q.perLabel.at(1).meshMm3 / q.perLabel.at(1).voxelMm3, 1.0, 0.05);
   EXPECT_NEAR(q.perLabel.at(2).meshMm3 / q.perLabel.at(2).voxelMm3, 1.0, 0.08);
   // Both balls sit at the same LPS centre whatever the grid direction.
-  EXPECT_LT((labelCentroid(m, 1) - centre).norm(), 0.3);
-  EXPECT_LT((labelCentroid(m, 2) - centre).norm(), 0.3);
+  EXPECT_LT((test::labelCentroid(m, 1) - centre).norm(), 0.3);
+  EXPECT_LT((test::labelCentroid(m, 2) - centre).norm(), 0.3);
   // Interface facets between 1 and 2, exterior facets of 1, none of 2 against the outside.
   int f10 = 0, f12 = 0, f20 = 0;
   for (Eigen::Index f = 0; f < m.facets.cols(); ++f) {

@@ -4,6 +4,7 @@
 
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_quality.h"
+#include "mesh_test_util.h"
 #include "phantom.h"
 
 using namespace brainshift;
@@ -42,17 +43,6 @@ const Meshed& tilted() {
   return m;
 }
 
-Eigen::Vector3d centroid(const TetMesh& m, int label) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double v = 0;
-  for (int t = 0; t < m.tetCount(); ++t) {
-    if (m.labels[t] != label) continue;
-    const double vt = tetVolume(m, t);
-    for (int a = 0; a < 4; ++a) c += vt / 4 * m.X.col(m.tets(a, t));
-    v += vt;
-  }
-  return c / v;
-}
 
 void expectAcceptable(const Meshed& m) {
   const MeshQuality& q = m.quality;
@@ -86,10 +76,10 @@ TEST(PhantomMesh, Tilted3mmMeetsVolumeAndQualityBounds) {
 TEST(PhantomMesh, TiltedGridMeshesInTheSamePhysicalPlace) {
   const PhantomOptions defaults;
   for (const Meshed* m : {&identity(), &tilted()})
-    EXPECT_LT((centroid(m->mesh, kTumour) - defaults.tumourCentre).norm(), 0.5)
-        << centroid(m->mesh, kTumour).transpose();
+    EXPECT_LT((test::labelCentroid(m->mesh, kTumour) - defaults.tumourCentre).norm(), 0.5)
+        << test::labelCentroid(m->mesh, kTumour).transpose();
   for (int l : {kParenchyma, kVentricles})
-    EXPECT_LT((centroid(identity().mesh, l) - centroid(tilted().mesh, l)).norm(), 0.5) << "label " << l;
+    EXPECT_LT((test::labelCentroid(identity().mesh, l) - test::labelCentroid(tilted().mesh, l)).norm(), 0.5) << "label " << l;
   // The tumour is on the patient's right: x < 0 in LPS.
-  EXPECT_LT(centroid(tilted().mesh, kTumour).x(), 0.0);
+  EXPECT_LT(test::labelCentroid(tilted().mesh, kTumour).x(), 0.0);
 }

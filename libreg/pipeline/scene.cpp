@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "materials/parameter_check.h"
 #include "pipeline/json_reader.h"
 
 namespace brainshift {
@@ -33,6 +34,12 @@ Material makeMaterial(const std::string& where, Make make) {
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }
+}
+
+// κ from the initial shear modulus and ν (E = 2μ(1+ν)), with the materials layer's ν check.
+double kappaFromShear(const char* model, double mu, double nu) {
+  detail::requirePoisson(model, nu);
+  return detail::bulkModulus(2 * mu * (1 + nu), nu);
 }
 
 SceneMaterial parseMaterial(const nlohmann::json& j, const std::string& where) {
@@ -64,9 +71,7 @@ SceneMaterial parseMaterial(const nlohmann::json& j, const std::string& where) {
       std::vector<OgdenTerm> terms;
       double mu0 = 0;
       for (std::size_t p = 0; p < mu.size(); ++p) terms.push_back({mu[p], alpha[p]}), mu0 += mu[p];
-      if (!(nu > -1 && nu < 0.5)) o.fail("nu", "must be in (-1, 0.5)");
-      const double kappa = 2 * mu0 * (1 + nu) / (3 * (1 - 2 * nu));
-      m.material = makeMaterial(where, [&] { return Ogden(terms, kappa); });
+      m.material = makeMaterial(where, [&] { return Ogden(terms, kappaFromShear("Ogden", mu0, nu)); });
     }
   } else if (model == "ogden-viscoelastic") {
     const double nu = o.number("nu", 0.49);
@@ -77,11 +82,11 @@ SceneMaterial parseMaterial(const nlohmann::json& j, const std::string& where) {
     if (o.has("g")) g = o.numbers("g");
     if (o.has("tau_s")) tau = o.numbers("tau_s");
     if (g.size() != tau.size()) o.fail("tau_s", "needs one time constant per g term");
-    if (!(nu > -1 && nu < 0.5)) o.fail("nu", "must be in (-1, 0.5)");
     std::vector<PronyTerm> prony;
     for (std::size_t k = 0; k < g.size(); ++k) prony.push_back({g[k], tau[k]});
-    const double kappa = 2 * mu0 * (1 + nu) / (3 * (1 - 2 * nu));
-    m.material = makeMaterial(where, [&] { return OgdenViscoelastic(Ogden({{mu0, alpha}}, kappa), prony); });
+    m.material = makeMaterial(where, [&] {
+      return OgdenViscoelastic(Ogden({{mu0, alpha}}, kappaFromShear("Ogden viscoelastic", mu0, nu)), prony);
+    });
   } else {
     o.fail("model", "unknown model '" + model +
                         "' (neo-hookean, ogden, ogden-viscoelastic, bimodular, linear-elastic)");

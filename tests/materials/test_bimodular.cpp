@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "error_message.h"
+
 #include <Eigen/Eigenvalues>
 
 #include "core/error.h"
@@ -171,14 +173,7 @@ TEST(Bimodular, StronglyEllipticInEveryModeUpToLargeStrain) {
 }
 
 TEST(Bimodular, RejectsBadParametersNamingThem) {
-  auto msg = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto msg = [](auto&& f) { return test::inputErrorMessage(f); };
   EXPECT_NE(msg([] { Bimodular::fromYoungPoisson(0, 900, 0.45); }).find("'E_compression'"), std::string::npos);
   EXPECT_NE(msg([] { Bimodular::fromYoungPoisson(1800, -1, 0.45); }).find("'E_extension'"), std::string::npos);
   EXPECT_NE(msg([] { Bimodular::fromYoungPoisson(1800, 900, 0.5); }).find("'nu'"), std::string::npos);

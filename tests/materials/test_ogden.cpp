@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "error_message.h"
+
 #include "core/error.h"
 #include "fd_check.h"
 #include "materials/neo_hookean.h"
@@ -55,14 +57,7 @@ TEST(Ogden, ReferenceTangentHasShearModulusSumMu) {
 }
 
 TEST(Ogden, RejectsZeroAlphaAndBadModuli) {
-  auto msg = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto msg = [](auto&& f) { return test::inputErrorMessage(f); };
   EXPECT_NE(msg([] { Ogden({{400, 0.0}}, 1e4); }).find("'alpha[0]'"), std::string::npos);
   EXPECT_NE(msg([] { Ogden({{400, -4.7}, {10, 0.0}}, 1e4); }).find("'alpha[1]'"), std::string::npos);
   EXPECT_NE(msg([] { Ogden({{-400, -4.7}}, 1e4); }).find("'mu'"), std::string::npos);

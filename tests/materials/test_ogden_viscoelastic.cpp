@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "error_message.h"
+
 #include "core/error.h"
 #include "fd_check.h"
 #include "materials/ogden_viscoelastic.h"
@@ -81,14 +83,7 @@ TEST(OgdenViscoelastic, FasterLoadingIsStifferSeedSpeeds) {
 }
 
 TEST(OgdenViscoelastic, RejectsBadPronyTerms) {
-  auto msg = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto msg = [](auto&& f) { return test::inputErrorMessage(f); };
   const Ogden o({{842, -4.7}}, 4e4);
   EXPECT_NE(msg([&] { OgdenViscoelastic(o, {{0.6, 0.5}, {0.5, 50}}); }).find("'g'"), std::string::npos);
   EXPECT_NE(msg([&] { OgdenViscoelastic(o, {{0.2, 0.0}}); }).find("'tau[0]'"), std::string::npos);

@@ -43,5 +43,8 @@ struct Image {
 using Label = std::uint16_t;        ///< label value of a labelmap voxel (0 = background)
 using LabelImage = Image<Label>;    ///< segmented labelmap
 using ScalarImage = Image<float>;   ///< intensity image (e.g. T1)
+/// Vector image of LPS displacements, mm (e.g. a resampling field: voxel at x holds d(x),
+/// x + d(x) being the matching point of the moving image).
+using DisplacementImage = Image<Eigen::Vector3f>;
 
 }  // namespace brainshift

@@ -1,0 +1,36 @@
+#pragma once
+// Dense resampling field from a solved mesh: the exact inverse of the piecewise-linear map
+// φ(X) = X + u(X), found by locating each voxel in the *deformed* mesh.
+#include <Eigen/Core>
+#include <cstddef>
+
+#include "core/image_grid.h"
+#include "core/tet_mesh.h"
+
+namespace brainshift {
+
+/// What the field holds at voxels that no deformed tet covers.
+enum class OutsideMesh {
+  Zero,  ///< d = 0: tissue outside the model (skull, scalp) does not move
+};
+
+struct MeshWarpOptions {
+  double barycentricTolerance = 1e-9;  ///< a voxel is inside a tet when every barycentric ≥ −tolerance
+  OutsideMesh outside = OutsideMesh::Zero;  ///< field value where the deformed mesh does not reach
+};
+
+struct MeshWarpReport {
+  std::size_t insideVoxels = 0;   ///< voxels covered by the deformed mesh
+  std::size_t outsideVoxels = 0;  ///< voxels given the OutsideMesh value
+  int invertedTets = 0;           ///< deformed tets with J ≤ 0 (skipped; the map is not invertible there)
+  double seconds = 0;             ///< wall time
+};
+
+/// Resampling field on `grid` (ITK convention): for a voxel centre x inside the deformed
+/// tet t = φ(T), d(x) = φ⁻¹(x) − x with φ⁻¹(x) = Σ_a b_a X_a, where b are the barycentric
+/// coordinates of x in the deformed nodes x_a = X_a + u_a. So x + d(x) is the preop point
+/// that moved to x. u: 3×nodeCount, mm (only the 4 corner nodes of each tet are used).
+DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
+                                      const MeshWarpOptions& options = {}, MeshWarpReport* report = nullptr);
+
+}  // namespace brainshift

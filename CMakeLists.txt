@@ -19,7 +19,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CGAL 5.5 REQUIRED)
 find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKThresholding ITKSmoothing
-  ITKImageIntensity)
+  ITKImageIntensity
+  ITKIOPNG ITKLabelMap ITKDistanceMap ITKImageStatistics ITKImageGrid  # report layer
+  ITKDisplacementField ITKIOTransformBase ITKIOTransformHDF5)  # warp layer
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel FiltersCore IOXML IOLegacy IOGeometry)
 # TetGen 1.5 (libtet1.5-dev) ships no CMake config: header tetgen.h, library libtet.

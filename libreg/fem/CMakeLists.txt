@@ -20,6 +20,7 @@ add_library(reg_fem STATIC
   dynamic_relaxation.cpp
   element_schedule.cpp
   element_tangent.cpp
+  explicit_dynamics.cpp
   fe_model.cpp
   internal_force.cpp
   newton_solver.cpp
@@ -28,7 +29,8 @@ add_library(reg_fem STATIC
   strain_energy.cpp
   surface_load.cpp
   tangent_stiffness.cpp
-  tet_shape.cpp)
+  tet_shape.cpp
+  viscoelastic_state.cpp)
 target_include_directories(reg_fem PUBLIC ${PROJECT_SOURCE_DIR}/libreg)
 target_link_libraries(reg_fem PUBLIC reg_core reg_materials Eigen3::Eigen OpenMP::OpenMP_CXX)
 if(BRAINSHIFT_HAVE_CHOLMOD)

@@ -23,4 +23,10 @@ struct ContactConstraint {
 int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
                    Eigen::Matrix3Xd& du, int threads);
 
+/// The same, with one query cache per contact node (caches.size() == contact.nodes.size(),
+/// kept between calls): nodes provably inside skip the query, the others search only the
+/// triangles near them (RigidSurface::queryCached). Identical results, far fewer tree queries.
+int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
+                   Eigen::Matrix3Xd& du, int threads, std::vector<SurfaceQueryCache>& caches);
+
 }  // namespace brainshift

@@ -41,6 +41,37 @@ void nodalMasses(const FeModel& m, const Eigen::VectorXd& rho, Eigen::VectorXd& 
     for (int a = 0; a < n.size(); ++a) mass[n[a]] += me * (quad ? (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0) : 0.25);
   }
 }
+// Largest Rayleigh quotient vᵀKv / vᵀMv seen in `iterations` power iterations of M⁻¹K on
+// the free DOFs at u (f0 = f_int(u)); v is the start vector and returns the last iterate.
+// K v by one-sided differences in both directions (the larger quotient is kept).
+double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, const Eigen::Matrix3Xd& f0,
+                               const Eigen::Matrix3Xd& freeMask, const Eigen::VectorXd& mass, Eigen::Matrix3Xd& v,
+                               ForceWorkspace& ws, int iterations, double h) {
+  Eigen::Matrix3Xd up(3, u.cols()), fp(3, u.cols()), Kv(3, u.cols());
+  double best = 0;
+  for (int it = 0; it < iterations; ++it) {
+    v = v.cwiseProduct(freeMask);
+    const double vmax = v.cwiseAbs().maxCoeff();
+    if (!(vmax > 0) || !std::isfinite(vmax)) break;
+    v /= vmax;
+    const double eps = 1e-6 * h;
+    double vMv = 0;
+    for (Eigen::Index i = 0; i < v.cols(); ++i) vMv += mass[i] * v.col(i).squaredNorm();
+    Kv.setZero();
+    double rq[2] = {0, 0};
+    for (int side = 0; side < 2; ++side) {
+      const double e = side == 0 ? eps : -eps;
+      up = u + e * v;
+      if (model.internalForce(up, fp, ws).invertedElement >= 0) continue;
+      const Eigen::Matrix3Xd Ks = ((fp - f0) / e).cwiseProduct(freeMask);
+      rq[side] = v.cwiseProduct(Ks).sum() / vMv;
+      if (rq[side] >= rq[1 - side] || side == 0) Kv = Ks;
+    }
+    best = std::max({best, rq[0], rq[1]});
+    for (Eigen::Index i = 0; i < v.cols(); ++i) v.col(i) = Kv.col(i) / mass[i];
+  }
+  return best;
+}
 }  // namespace
 
 double smoothRamp(double t) {
@@ -63,7 +94,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   model.stiffnessBound(u, rho);
   Eigen::VectorXd mass;
   nodalMasses(model, rho, mass);
-  const double lmax = 1.0;
+  double lmax = 1.0;  // λmax(M⁻¹K) ≤ 1 by construction; estimated below
   // Initial lowest-frequency guess: quarter wave over the model's extent L with elements
   // of typical size h, λmin/λmax ≈ (π h / 4L)²; refined from the iterates.
   const Eigen::Matrix3Xd& X = model.referencePositions();
@@ -73,8 +104,34 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   std::nth_element(sizes.begin(), sizes.begin() + M / 2, sizes.end());
   const double h = sizes[M / 2] * (model.isQuadratic() ? 0.5 : 1.0);  // typical element size
   const double hMin = *std::min_element(sizes.begin(), sizes.end()) * (model.isQuadratic() ? 0.5 : 1.0);
-  double lmin = std::clamp(std::pow(M_PI * h / (4 * L), 2.0), 1e-10, 0.25);
+  // Free-DOF mask and per-DOF inverse mass.
+  Eigen::Matrix3Xd freeMask = (!dofs.constrained).cast<double>();
+  Eigen::Matrix3Xd du = Eigen::Matrix3Xd::Zero(3, N), f = Eigen::Matrix3Xd::Zero(3, N), fPrev = f;
+  Eigen::Matrix3Xd checkpoint = u, lastChecked = u;
+  Eigen::VectorXd invMass = mass.cwiseInverse();
+  ForceWorkspace ws = model.makeWorkspace();
+  std::vector<SurfaceQueryCache> contactCaches(opt.contact.nodes.size());
+
+  const double lminGuess = std::clamp(std::pow(M_PI * h / (4 * L), 2.0), 1e-10, 0.25);  // relative to λmax
+  double lmin = lminGuess;
   Heavy hb = heavyBall(lmax, lmin, opt.timeStepScale);
+  // λmax estimate at the reference state (f_int(0) = 0), from a deterministic rough start.
+  Eigen::Matrix3Xd eigenVector(3, N);
+  for (int i = 0; i < N; ++i)
+    for (int c = 0; c < 3; ++c) eigenVector(c, i) = ((i * 7 + c * 3) % 11) / 5.0 - 1.0;
+  int backoffs = 0;
+  double lmaxEstimate = 1.0;
+  auto estimateLambdaMax = [&](int iterations) {
+    if (opt.maxEigenIterations <= 0 || backoffs > 0) return;  // after a back-off: trust only the bound
+    model.internalForce(u, f, ws);
+    lmaxEstimate = powerIterationLambdaMax(model, u, f, freeMask, mass, eigenVector, ws, iterations, hMin);
+    lmax = std::clamp(opt.maxEigenSafety * lmaxEstimate, 1e-3, 1.0);
+    lmin = std::min(lmin, 0.25 * lmax);
+    hb = heavyBall(lmax, lmin, opt.timeStepScale);
+  };
+  estimateLambdaMax(opt.maxEigenIterations);
+  lmin = lminGuess * lmax;
+  hb = heavyBall(lmax, lmin, opt.timeStepScale);
   // Ramp: one estimated lowest period, and slow enough that no prescribed node moves more
   // than 2 % of the smallest element per step (the ramp's peak slope is 1.875).
   const double maxPrescribed = dofs.value.cwiseAbs().maxCoeff();
@@ -83,13 +140,6 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
                         : std::clamp(std::max(static_cast<int>(2 * M_PI / std::sqrt(lmin)),
                                               static_cast<int>(std::ceil(1.875 * maxPrescribed / (0.02 * hMin)))),
                                      50, 20000);
-
-  // Free-DOF mask and per-DOF inverse mass.
-  Eigen::Matrix3Xd freeMask = (!dofs.constrained).cast<double>();
-  Eigen::Matrix3Xd du = Eigen::Matrix3Xd::Zero(3, N), f = Eigen::Matrix3Xd::Zero(3, N), fPrev = f;
-  Eigen::Matrix3Xd checkpoint = u, lastChecked = u;
-  Eigen::VectorXd invMass = mass.cwiseInverse();
-  ForceWorkspace ws = model.makeWorkspace();
   rep.timings.push_back({"setup", since(tStart)});
 
   double num = 0, den = 0;       // Rayleigh-quotient accumulators
@@ -102,14 +152,46 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   const auto tLoop = Clock::now();
   double tLoadEnd = 0, tCheck = 0;
   SolveStatus status = SolveStatus::MaxIterations;
-  int n = 0;
-  for (; n < opt.maxIterations; ++n) {
+  int n = 0, checkpointStep = 0;  // the checkpoint is the state at the start of step checkpointStep
+  int steps = 0;                   // all steps taken, replays after back-offs included
+  for (; steps < opt.maxIterations; ++n, ++steps) {
     const double sNow = smoothRamp(static_cast<double>(n) / loadSteps);
     const double sNext = smoothRamp(static_cast<double>(n + 1) / loadSteps);
     const ForceCheck chk = model.internalForce(u, f, ws);
+    // An instability under an estimated λmax may be an estimate too low: restart from the
+    // last checkpoint with λmax doubled (up to the rigorous bound) before reporting it.
+    auto backOff = [&] {
+      if (lmax >= 1.0) return false;
+      lmax = std::min(1.0, 2 * lmax);
+      if (lmax >= 1.0) {
+        // At the rigorous bound: start over exactly as without the estimate.
+        u.setZero();
+        model.stiffnessBound(u, rho);
+        nodalMasses(model, rho, mass);
+        invMass = mass.cwiseInverse();
+        checkpoint = lastChecked = u;
+        checkpointStep = 0;
+      }
+      lmin = lminGuess * lmax;
+      hb = heavyBall(lmax, lmin, opt.timeStepScale);
+      u = checkpoint;
+      n = checkpointStep - 1;  // replay the load ramp from there
+      du.setZero();
+      fPrev.setZero();
+      relaxSteps = 0;
+      std::fill(history.begin(), history.end(), 0.0);
+      growth = below = window = 0;
+      num = den = 0;
+      prevMaxDu = 0;
+      ++backoffs;
+      if (opt.verbose) std::fprintf(stderr, "DR step %d: unstable, lambda_max raised to %.3g\n", n, lmax);
+      return true;
+    };
     if (chk.invertedElement >= 0) {
       // An inversion reached by an oscillating blow-up (large, growing, sign-flipping
       // steps) is a divergence; otherwise the load itself inverts the element.
+      // Under an estimated λmax any inversion may be a fast blow-up: retry first.
+      if (backOff()) continue;
       const bool blowUp = growth >= 2 || (growth >= 1 && prevMaxDu > 0.1 * hMin);
       status = blowUp ? SolveStatus::Diverged : SolveStatus::InvertedElement;
       rep.invertedElement = chk.invertedElement;
@@ -148,12 +230,13 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
     // Contact nodes that crossed the rigid surface go back onto it (frictionless: the
     // tangential part of their motion is kept).
     // The error bound must see the increments after that correction.
-    if (opt.contact.surface && enforceContact(opt.contact, model.referencePositions(), u, du, threads) > 0)
+    if (opt.contact.surface && enforceContact(opt.contact, model.referencePositions(), u, du, threads, contactCaches) > 0)
       maxDu = (du.array() * freeMask.array()).abs().maxCoeff();
     std::swap(f, fPrev);
     rep.residual = maxR;
     rep.minJ = chk.minJ;
     if (!std::isfinite(maxDu) || !std::isfinite(maxR)) {
+      if (backOff()) continue;
       status = SolveStatus::Diverged;
       u = checkpoint;
       break;
@@ -163,6 +246,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
     growth = (n > 0 && maxDu > 1.25 * prevMaxDu && dot < 0) ? growth + 1 : 0;
     prevMaxDu = maxDu;
     if (growth >= 4) {
+      if (backOff()) continue;
       status = SolveStatus::Diverged;
       u = checkpoint;
       break;
@@ -174,7 +258,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       den += rden;
       if (++window >= opt.estimateInterval) {
         if (den > 0 && num > 0 && std::isfinite(num / den)) {
-          lmin = std::clamp(num / den, 1e-12, 0.25);
+          lmin = std::clamp(num / den, 1e-12, 0.25 * lmax);
           hb = heavyBall(lmax, lmin, opt.timeStepScale);
         }
         num = den = 0;
@@ -194,6 +278,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       if (below >= opt.convergedSteps) {
         status = SolveStatus::Converged;
         ++n;
+        ++steps;
         break;
       }
     }
@@ -204,6 +289,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
     if (interval > 0 && n > 0 && n % interval == 0 && (u - lastChecked).cwiseAbs().maxCoeff() > 0.1 * hMin) {
       const auto t0 = Clock::now();
       checkpoint = u;
+      checkpointStep = n + 1;
       lastChecked = u;
       model.stiffnessBound(u, need);
       bool changed = false;
@@ -216,9 +302,12 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
         nodalMasses(model, rho, mass);
         invMass = mass.cwiseInverse();
       }
+      // The true λmax moves with the deformation even where the bound still holds.
+      estimateLambdaMax(5);
       tCheck += since(t0);
     } else if (interval > 0 && n > 0 && n % interval == 0) {
       checkpoint = u;
+      checkpointStep = n + 1;
     }
     if (opt.verbose && opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0)
       std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN\n", n, maxDu,
@@ -230,7 +319,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   rep.timings.push_back({"relax", std::max(0.0, tTotal - tLoadEnd - tCheck)});
   rep.timings.push_back({"recheck", tCheck});
   rep.status = status;
-  rep.iterations = n;
+  rep.iterations = steps;
   rep.errorEstimate = err;
   // Final state: residual and min J at the returned u.
   {
@@ -242,8 +331,9 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
     rep.residual = maxR;
   }
   std::ostringstream os;
-  os << "dynamic relaxation: " << toString(status) << " after " << n << " steps (" << loadSteps
-     << " loading), error bound " << err << " mm, residual " << rep.residual << " uN, min J " << rep.minJ;
+  os << "dynamic relaxation: " << toString(status) << " after " << steps << " steps (" << loadSteps
+     << " loading; lambda_max " << lmax << " of the bound, estimate " << lmaxEstimate << ", " << backoffs
+     << " back-offs), error bound " << err << " mm, residual " << rep.residual << " uN, min J " << rep.minJ;
   if (rep.invertedElement >= 0)
     os << ", inverted element " << rep.invertedElement << " at (" << rep.invertedPosition.transpose() << ") mm";
   rep.message = os.str();

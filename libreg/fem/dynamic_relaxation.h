@@ -20,6 +20,8 @@ struct DynamicRelaxationOptions {
   double timeStepScale = 1.0; ///< multiplies the stable step (values > 1 are unstable; for tests)
   int recheckInterval = 200;  ///< steps between stable-step re-checks at the current deformation
   int estimateInterval = 10;  ///< steps per Rayleigh-quotient estimate of the lowest frequency
+  int maxEigenIterations = 20;  ///< power iterations estimating λmax(M⁻¹K) (0: use the rigorous element bound, 1)
+  double maxEigenSafety = 1.3;  ///< step from safety × the estimate (≤ the bound); on instability it backs off to the bound
   bool verbose = false;       ///< progress on stderr
   ContactConstraint contact;  ///< frictionless contact with a rigid surface (none when contact.surface is null)
 };
@@ -36,7 +38,12 @@ struct DynamicRelaxationOptions {
 /// bound of FeModel::stiffnessBound (smallest-altitude-like geometry × dilatational and
 /// deviatoric moduli) — every element then runs at the same, stable step — and are
 /// increased when a re-check at the current deformation finds an element that stiffened
-/// or shrank (Ogden α = −4.7 in compression). λmin is re-estimated from the Rayleigh
+/// or shrank (Ogden α = −4.7 in compression). The element bound overestimates λmax (several
+/// times for averaged-pressure tets), so λmax is estimated by power iteration with Rayleigh
+/// quotients of K v = (f_int(u ± εv) − f_int(u))/(±ε) (both signs: bi-modular stiffness is
+/// one-sided), taken ×maxEigenSafety, re-estimated at every re-check; should the iteration
+/// still go unstable (or invert an element, or go non-finite) it restarts from the last
+/// checkpoint with λmax doubled, up to the rigorous bound. λmin is re-estimated from the Rayleigh
 /// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed
 /// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay.
 /// Stop: safetyFactor·ρ/(1−ρ)·max|Δu| < tolerance for convergedSteps steps after the ramp,

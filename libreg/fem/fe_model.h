@@ -23,7 +23,7 @@ enum class TetFormulation {
 struct RegionMaterial {
   int label = 1;             ///< mesh label
   Material material;         ///< constitutive model
-  double density = 1.0e-6;   ///< ρ0, g/mm³ (1.0e-6 = 1000 kg/m³; see core/units.h)
+  double density = 1.0e-3;   ///< ρ0, g/mm³ (1.0e-3 = 1000 kg/m³; see core/units.h)
 };
 
 /// Options of FeModel.

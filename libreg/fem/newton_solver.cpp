@@ -114,9 +114,25 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   Timers tm;
   rep.timings.push_back({"setup", since(tStart)});
 
+  // --- frictionless contact: penalty + augmented Lagrangian multipliers -------------
+  const ContactConstraint& contact = opt.contact;
+  const int nc = contact.surface ? static_cast<int>(contact.nodes.size()) : 0;
+  std::vector<double> mult(static_cast<std::size_t>(nc), 0.0);  // λ_i, µN
+  double kPenalty = 0;                                           // µN/mm
+  const Eigen::Matrix3Xd& X0 = model.referencePositions();
+  auto contactPressure = [&](int k, const Eigen::Matrix3Xd& x, SurfaceQuery& q) {
+    const int i = contact.nodes[k];
+    q = contact.surface->query(X0.col(i) + x.col(i));
+    return std::max(0.0, mult[k] + kPenalty * q.signedDistance);
+  };
   auto force = [&](const Eigen::Matrix3Xd& x, Eigen::Matrix3Xd& out) {
     const auto t0 = Clock::now();
     const ForceCheck c = model.internalForce(x, out, ws);
+    SurfaceQuery q;
+    for (int k = 0; k < nc; ++k) {
+      const double p = contactPressure(k, x, q);
+      if (p > 0) out.col(contact.nodes[k]) += p * q.normal;
+    }
     tm.force += since(t0);
     return c;
   };
@@ -132,17 +148,39 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       if (freeOf[i] >= 0) x.data()[i] += s * d[freeOf[i]];
   };
   auto energy = [&](double lam, const Eigen::Matrix3Xd& x) {
-    return model.strainEnergy(x) - lam * (dofs.load.array() * x.array()).sum();
+    double e = model.strainEnergy(x) - lam * (dofs.load.array() * x.array()).sum();
+    SurfaceQuery q;
+    for (int k = 0; k < nc; ++k) {
+      const double p = contactPressure(k, x, q);
+      e += p * p / (2 * kPenalty);
+    }
+    return e;
   };
   double lam = 0, dlam = 1.0 / std::max(1, opt.initialLoadSteps);
   auto factorAt = [&](const Eigen::Matrix3Xd& x) {
     auto t0 = Clock::now();
     T.assemble(x);
+    // contact: k n nᵀ on the free DOFs of active nodes (lower triangle; the node's 3×3
+    // block is in the pattern)
+    Eigen::SparseMatrix<double> Kc;
+    if (nc > 0) {
+      Kc = T.matrix();
+      SurfaceQuery q;
+      for (int k = 0; k < nc; ++k) {
+        if (!(contactPressure(k, x, q) > 0)) continue;
+        const int i = contact.nodes[k];
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) {
+            const int fa = freeOf[3 * i + a], fb = freeOf[3 * i + b];
+            if (fa >= 0 && fb >= 0 && fa >= fb) Kc.coeffRef(fa, fb) += kPenalty * q.normal[a] * q.normal[b];
+          }
+      }
+    }
     tm.assemble += since(t0);
     t0 = Clock::now();
     // Away from a stable equilibrium K can be indefinite: first cut the load step; accept
     // an indefinite factorisation only once the increment is already small.
-    const bool ok = solver.factorize(T.matrix(), dlam <= 1.0 / 32);
+    const bool ok = solver.factorize(nc > 0 ? Kc : T.matrix(), dlam <= 1.0 / 32);
     tm.factorize += since(t0);
     if (!ok && opt.verbose) std::fprintf(stderr, "Newton: tangent not positive definite (load increment %.4g)\n", dlam);
     return ok;
@@ -160,6 +198,26 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   for (const auto& r : model.regions()) modulus = std::max(modulus, smallStrainModuli(r.material).pWave());
   const double hTypical = std::cbrt(model.elementVolume(model.elementCount() / 2));
   const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
+  kPenalty = opt.contactPenalty * modulus * hTypical;
+  int contactUpdates = 0, activeNodes = 0;
+  double penetration = 0;
+  // After a converged step: largest penetration; updates the multipliers when it is above
+  // the tolerance (returns true when the step is accepted).
+  auto contactAccepted = [&](const Eigen::Matrix3Xd& x) {
+    penetration = 0;
+    activeNodes = 0;
+    SurfaceQuery q;
+    std::vector<double> p(static_cast<std::size_t>(nc));
+    for (int k = 0; k < nc; ++k) {
+      p[k] = contactPressure(k, x, q);
+      penetration = std::max(penetration, q.signedDistance);
+      activeNodes += p[k] > 0;
+    }
+    if (penetration <= opt.contactTolerance) return true;
+    mult = p;
+    ++contactUpdates;
+    return false;
+  };
 
   int iterations = 0, steps = 0;
   double lastDu = 0, lastR = 0;
@@ -168,6 +226,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   while (lam < 1.0) {
     const double target = std::min(1.0, lam + dlam);
     const Eigen::Matrix3Xd uStart = u;
+    const std::vector<double> multStart = mult;
     bool ok = true, converged = false;
     inverted = -1;  // an element that inverted in a trial state of this attempt
     solver.preferCholesky();
@@ -210,61 +269,75 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     } else if (chk.invertedElement >= 0) {
       inverted = chk.invertedElement;
     }
-    // --- Newton iterations at λ = target ---
-    while (ok && it < opt.maxIterationsPerStep) {
-      const Eigen::VectorXd r = residual(target, f);
-      double scale = std::max(target * dofs.load.cwiseAbs().maxCoeff(), f.cwiseAbs().maxCoeff());
-      scale = std::max(scale, forceFloor);
-      lastR = r.size() ? r.cwiseAbs().maxCoeff() : 0.0;
-      if (lastR <= opt.residualTolerance * scale && (it > 0 || lastR <= 1e-13 * scale) &&
-          (lastDu <= opt.displacementTolerance || lastR <= 1e-13 * scale)) {
-        converged = true;
-        break;
-      }
-      // Give up early on an attempt that does not converge (cheaper than a full budget).
-      if (firstR < 0) firstR = lastR;
-      if ((it >= 4 && lastR > firstR) || cuts >= 3) {
-        ok = false;
-        break;
-      }
-      if (!factorAt(u)) {
-        ok = false;
-        break;
-      }
-      const Eigen::VectorXd du = solveK(r);
-      ++it;
-      // line search: full step if it reduces the residual; else Armijo on the energy
-      const double slope = -r.dot(du);
-      Eigen::Matrix3Xd trial = u;
-      addFree(trial, du, 1.0);
-      chk = force(trial, f);
-      if (chk.invertedElement >= 0) inverted = chk.invertedElement;
-      bool accepted = chk.invertedElement < 0 && f.allFinite() && residual(target, f).norm() < r.norm();
-      double s = 1.0;
-      if (!accepted) {
-        const double phi0 = energy(target, u);
-        for (int k = 0; k < opt.maxLineSearchHalvings && !accepted; ++k) {
-          if (k > 0) {
-            s *= 0.5;
-            trial = u;
-            addFree(trial, du, s);
-            chk = force(trial, f);
-          }
-          if (chk.invertedElement >= 0) inverted = chk.invertedElement;
-          if (chk.invertedElement >= 0 || !f.allFinite()) continue;
-          accepted = slope < 0 ? energy(target, trial) <= phi0 + 1e-4 * s * slope : true;
+    // --- Newton iterations at λ = target (repeated after each contact multiplier update) ---
+    for (int aug = 0; ok; ++aug) {
+      while (ok && it < opt.maxIterationsPerStep) {
+        const Eigen::VectorXd r = residual(target, f);
+        double scale = std::max(target * dofs.load.cwiseAbs().maxCoeff(), f.cwiseAbs().maxCoeff());
+        scale = std::max(scale, forceFloor);
+        lastR = r.size() ? r.cwiseAbs().maxCoeff() : 0.0;
+        if (lastR <= opt.residualTolerance * scale && (it > 0 || lastR <= 1e-13 * scale) &&
+            (lastDu <= opt.displacementTolerance || lastR <= 1e-13 * scale)) {
+          converged = true;
+          break;
         }
+        // Give up early on an attempt that does not converge (cheaper than a full budget).
+        if (firstR < 0) firstR = lastR;
+        if ((it >= 4 && lastR > firstR) || cuts >= 3) {
+          ok = false;
+          break;
+        }
+        if (!factorAt(u)) {
+          ok = false;
+          break;
+        }
+        const Eigen::VectorXd du = solveK(r);
+        ++it;
+        // line search: full step if it reduces the residual; else Armijo on the energy
+        const double slope = -r.dot(du);
+        Eigen::Matrix3Xd trial = u;
+        addFree(trial, du, 1.0);
+        chk = force(trial, f);
+        if (chk.invertedElement >= 0) inverted = chk.invertedElement;
+        bool accepted = chk.invertedElement < 0 && f.allFinite() && residual(target, f).norm() < r.norm();
+        double s = 1.0;
+        if (!accepted) {
+          const double phi0 = energy(target, u);
+          for (int k = 0; k < opt.maxLineSearchHalvings && !accepted; ++k) {
+            if (k > 0) {
+              s *= 0.5;
+              trial = u;
+              addFree(trial, du, s);
+              chk = force(trial, f);
+            }
+            if (chk.invertedElement >= 0) inverted = chk.invertedElement;
+            if (chk.invertedElement >= 0 || !f.allFinite()) continue;
+            accepted = slope < 0 ? energy(target, trial) <= phi0 + 1e-4 * s * slope : true;
+          }
+        }
+        if (!accepted) {
+          ok = false;
+          break;
+        }
+        u = trial;
+        lastDu = s * du.cwiseAbs().maxCoeff();
+        cuts = s < 0.25 ? cuts + 1 : 0;
+        if (opt.verbose)
+          std::fprintf(stderr, "Newton λ=%.4f it %d: |r| %.3e (scale %.3e), |du| %.3e, s %.3g\n", target, it, lastR, scale,
+                       lastDu, s);
       }
-      if (!accepted) {
-        ok = false;
+      if (!converged || nc == 0 || contactAccepted(u)) break;
+      if (aug + 1 >= opt.maxContactUpdates) {
+        converged = false;
         break;
       }
-      u = trial;
-      lastDu = s * du.cwiseAbs().maxCoeff();
-      cuts = s < 0.25 ? cuts + 1 : 0;
-      if (opt.verbose)
-        std::fprintf(stderr, "Newton λ=%.4f it %d: |r| %.3e (scale %.3e), |du| %.3e, s %.3g\n", target, it, lastR, scale,
-                     lastDu, s);
+      converged = false;  // iterate again with the updated multipliers
+      force(u, f);        // f includes the contact forces of the new multipliers
+      iterations += it;
+      it = 0;
+      firstR = -1;
+      cuts = 0;
+      lastDu = 1e300;
     }
     iterations += it;
     if (converged) {
@@ -273,6 +346,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       if (it <= 4) dlam = std::min(1.0, dlam * 2);
     } else {
       u = uStart;
+      mult = multStart;
       dlam *= 0.5;
       if (dlam < opt.minLoadIncrement) {
         // Failing because trial states invert elements: the load drives an element to inversion.
@@ -305,6 +379,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
      << " load steps (reached load " << lam << "), last |du| " << lastDu << " mm, residual " << rep.residual
      << " uN, min J " << rep.minJ << ", " << solver.name();
   if (solver.shifts()) os << " (" << solver.shifts() << " shifted factorisations)";
+  if (nc > 0)
+    os << "; contact: " << activeNodes << " of " << nc << " nodes active, max penetration " << penetration << " mm after "
+       << contactUpdates << " multiplier updates";
   rep.message = os.str();
   if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
   return rep;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include "fem/boundary_conditions.h"
+#include "fem/contact.h"
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
 
@@ -17,6 +18,10 @@ struct NewtonOptions {
   double residualTolerance = 1e-9;      ///< max out-of-balance force / force scale (loads and reactions)
   int maxLineSearchHalvings = 10;       ///< backtracking steps of the line search
   bool verbose = false;                 ///< progress on stderr
+  ContactConstraint contact;            ///< frictionless rigid contact (none when contact.surface is null)
+  double contactPenalty = 1e3;          ///< penalty stiffness / (largest P-wave modulus × typical element size)
+  double contactTolerance = 1e-6;       ///< mm: largest penetration accepted at convergence
+  int maxContactUpdates = 30;           ///< augmented-Lagrangian multiplier updates per load step
 };
 
 /// Solves for the static displacement u (mm, 3×nodeCount; output, starts from 0).
@@ -27,8 +32,14 @@ struct NewtonOptions {
 /// that fails (no convergence, inversion, failed factorization) is retried with half the
 /// increment. K is factorised with CHOLMOD's supernodal Cholesky, falling back to
 /// Eigen's SimplicialLDLT when K is not positive definite. The returned u is always
-/// finite: the last converged load step on failure. (Rigid contact is handled by dynamic
-/// relaxation only.)
+/// finite: the last converged load step on failure.
+///
+/// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
+/// distance of contact node i outside the surface (normal n_i at the closest point) and
+/// multiplier λ_i ≥ 0, the node carries p_i = max(0, λ_i + k g_i) along n_i, i.e. the energy
+/// gains Σ p_i²/(2k) and K gains k n_i n_iᵀ on active nodes — the active set is re-detected
+/// at every evaluation. After each converged load step λ_i ← p_i until max g ≤
+/// contactTolerance; p_i ≥ 0 by construction, so no active node pulls on the surface.
 SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                         const NewtonOptions& options = {});
 

@@ -3,6 +3,7 @@
 add_library(reg_mesh STATIC
   image_mesher.cpp
   rigid_surface_aabb.cpp
+  surface_projection.cpp
   surface_io.cpp
   surface_mesher.cpp
   mesh_quality.cpp

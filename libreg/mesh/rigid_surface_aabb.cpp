@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <vector>
 
@@ -45,6 +46,7 @@ class AabbSurface final : public RigidSurface {
     // Face normals, angle-weighted vertex normals, edge pseudo-normals (sum of the two faces).
     faceN_.resize(3, nf);
     vertexN_.setZero(3, V_.cols());
+    std::map<std::pair<int, int>, Eigen::Vector3d> edgeSum;  // sum of the two face normals
     for (Eigen::Index f = 0; f < nf; ++f) {
       const Eigen::Vector3d a = V_.col(F_(0, f)), b = V_.col(F_(1, f)), c = V_.col(F_(2, f));
       const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
@@ -57,9 +59,16 @@ class AabbSurface final : public RigidSurface {
       for (int k = 0; k < 3; ++k) {
         const int u = F_(k, f), v = F_((k + 1) % 3, f);
         // try_emplace: a default-constructed Eigen vector is uninitialised, not zero.
-        edgeN_.try_emplace({std::min(u, v), std::max(u, v)}, Eigen::Vector3d::Zero()).first->second += n;
+        edgeSum.try_emplace({std::min(u, v), std::max(u, v)}, Eigen::Vector3d::Zero()).first->second += n;
       }
     }
+    edgeN_.resize(3, 3 * nf);
+    for (Eigen::Index f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int u = F_(k, f), v = F_((k + 1) % 3, f);
+        edgeN_.col(3 * f + k) = edgeSum.at({std::min(u, v), std::max(u, v)}).normalized();
+      }
+    for (Eigen::Index v = 0; v < vertexN_.cols(); ++v) vertexN_.col(v).normalize();
     tris_.reserve(static_cast<std::size_t>(nf));
     for (Eigen::Index f = 0; f < nf; ++f) {
       auto P = [&](int c) { return K::Point_3(V_(0, F_(c, f)), V_(1, F_(c, f)), V_(2, F_(c, f))); };
@@ -72,39 +81,100 @@ class AabbSurface final : public RigidSurface {
 
   SurfaceQuery query(const Eigen::Vector3d& x) const override {
     const auto [pt, it] = tree_.closest_point_and_primitive(K::Point_3(x[0], x[1], x[2]));
-    const Eigen::Index f = it - tris_.begin();
-    const Eigen::Vector3d c(pt.x(), pt.y(), pt.z());
-    // Barycentric coordinates of c locate the feature (face, edge or vertex) holding it.
-    const Eigen::Vector3d a = V_.col(F_(0, f)), b = V_.col(F_(1, f)), d = V_.col(F_(2, f));
-    const Eigen::Vector3d n = (b - a).cross(d - a);
-    const double area2 = n.squaredNorm();
-    double w[3] = {(b - c).cross(d - c).dot(n) / area2, (d - c).cross(a - c).dot(n) / area2, 0};
-    w[2] = 1 - w[0] - w[1];
-    const double eps = 1e-9;
-    int nonzero[3], nz = 0;
-    for (int k = 0; k < 3; ++k)
-      if (w[k] >= eps) nonzero[nz++] = k;
-    const int zeros = 3 - nz;
-    Eigen::Vector3d pseudo;
-    if (zeros == 0) pseudo = faceN_.col(f);
-    else if (zeros == 1) {
-      const int u = F_(nonzero[0], f), v = F_(nonzero[1], f);
-      pseudo = edgeN_.at({std::min(u, v), std::max(u, v)});
-    } else pseudo = vertexN_.col(F_(nonzero[0], f));
-    pseudo.normalize();
-    SurfaceQuery q;
-    q.closest = c;
-    q.normal = pseudo;
-    const double dist = (x - c).norm();
-    q.signedDistance = (x - c).dot(pseudo) > 0 ? dist : -dist;
-    return q;
+    const int f = static_cast<int>(it - tris_.begin());
+    // Re-derive the closest point on that triangle to learn which feature holds it.
+    return finish(x, closestOnTriangle(x, f));
+  }
+
+  SurfaceQuery queryCached(const Eigen::Vector3d& x, SurfaceQueryCache& cache) const override {
+    if (cache.reach < 0 || (x - cache.centre).squaredNorm() > cache.reach * cache.reach) refresh(x, cache);
+    Hit best{};
+    best.dist2 = INFINITY;
+    for (const int f : cache.triangles) {
+      const Hit h = closestOnTriangle(x, f);
+      if (h.dist2 < best.dist2) best = h;
+    }
+    return finish(x, best);
   }
 
  private:
+  // Closest point c on triangle f to x and the feature holding it: the face, edge k
+  // (vertices k, k+1) or vertex k (Ericson, Real-Time Collision Detection §5.1.5).
+  enum class Feature { Face, Edge, Vertex };
+  struct Hit {
+    Eigen::Vector3d c;
+    double dist2;
+    int face, k;
+    Feature feature;
+  };
+  Hit closestOnTriangle(const Eigen::Vector3d& x, int f) const {
+    const Eigen::Vector3d a = V_.col(F_(0, f)), b = V_.col(F_(1, f)), c = V_.col(F_(2, f));
+    const Eigen::Vector3d ab = b - a, ac = c - a, ap = x - a;
+    auto hit = [&](const Eigen::Vector3d& p, Feature ft, int k) { return Hit{p, (x - p).squaredNorm(), f, k, ft}; };
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return hit(a, Feature::Vertex, 0);
+    const Eigen::Vector3d bp = x - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return hit(b, Feature::Vertex, 1);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return hit(a + d1 / (d1 - d3) * ab, Feature::Edge, 0);
+    const Eigen::Vector3d cp = x - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return hit(c, Feature::Vertex, 2);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return hit(a + d2 / (d2 - d6) * ac, Feature::Edge, 2);
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+      return hit(b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b), Feature::Edge, 1);
+    const double den = 1 / (va + vb + vc), v = vb * den, w = vc * den;
+    // A face-region point within rounding of an edge or vertex belongs to that feature
+    // (the pseudo-normal sign argument needs the right one).
+    const double eps = 1e-9, u0 = 1 - v - w;
+    const bool z0 = u0 < eps, z1 = v < eps, z2 = w < eps;
+    const Eigen::Vector3d p = a + v * ab + w * ac;
+    const int zeros = z0 + z1 + z2;
+    if (zeros == 0) return hit(p, Feature::Face, 0);
+    if (zeros == 1) return hit(p, Feature::Edge, z2 ? 0 : z0 ? 1 : 2);  // edge k joins vertices k, k+1
+    return hit(p, Feature::Vertex, !z0 ? 0 : !z1 ? 1 : 2);
+  }
+
+  SurfaceQuery finish(const Eigen::Vector3d& x, const Hit& h) const {
+    Eigen::Vector3d pseudo;
+    switch (h.feature) {
+      case Feature::Face: pseudo = faceN_.col(h.face); break;
+      case Feature::Edge: pseudo = edgeN_.col(3 * h.face + h.k); break;
+      default: pseudo = vertexN_.col(F_(h.k, h.face)); break;
+    }
+    SurfaceQuery q;
+    q.closest = h.c;
+    q.normal = pseudo;
+    const double dist = std::sqrt(h.dist2);
+    q.signedDistance = (x - h.c).dot(pseudo) > 0 ? dist : -dist;
+    return q;
+  }
+
+  // New cache centred at x: reach grows with the clearance (a node deep inside moves
+  // further before it can touch the surface), candidates = triangles meeting the ball of
+  // radius |d| + 2·reach.
+  void refresh(const Eigen::Vector3d& x, SurfaceQueryCache& cache) const {
+    const SurfaceQuery q = query(x);
+    const double d = std::abs(q.signedDistance);
+    cache.centre = x;
+    cache.centreDistance = q.signedDistance;
+    cache.reach = kMinReach + 0.25 * d;
+    const double R = d + 2 * cache.reach;
+    thread_local std::vector<Tree::Primitive_id> ids;
+    ids.clear();
+    tree_.all_intersected_primitives(K::Sphere_3(K::Point_3(x[0], x[1], x[2]), R * R), std::back_inserter(ids));
+    cache.triangles.clear();
+    for (const auto& id : ids) cache.triangles.push_back(static_cast<int>(id - tris_.begin()));
+  }
+
+  static constexpr double kMinReach = 0.5;  // mm a surface node may move before its candidates are re-gathered
   Eigen::Matrix3Xd V_;
   Eigen::Matrix3Xi F_;
   Eigen::Matrix3Xd faceN_, vertexN_;
-  std::map<std::pair<int, int>, Eigen::Vector3d> edgeN_;
+  Eigen::Matrix3Xd edgeN_;  // pseudo-normal of edge k of face f at column 3f + k
   Triangles tris_;
   Tree tree_;
 };

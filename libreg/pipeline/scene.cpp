@@ -274,6 +274,19 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (v.type == "explicit" && !(v.durationS > 0)) o.fail("duration_s", "explicit dynamics needs a duration > 0");
     v.dampingPerS = o.number("damping_per_s", v.dampingPerS);
     if (v.dampingPerS < 0) o.fail("damping_per_s", "must be ≥ 0");
+    v.rampShape = o.string("ramp_shape", v.rampShape);
+    if (v.rampShape != "smooth" && v.rampShape != "linear" && v.rampShape != "step")
+      o.fail("ramp_shape", "unknown ramp '" + v.rampShape + "' (smooth, linear, step)");
+    v.rampS = o.number("ramp_s", v.rampS);
+    if (v.rampS < 0) o.fail("ramp_s", "must be ≥ 0");
+    v.rampRateMmS = o.number("ramp_rate_mm_s", v.rampRateMmS);
+    if (v.rampRateMmS < 0) o.fail("ramp_rate_mm_s", "must be ≥ 0");
+    if (v.rampRateMmS > 0 && v.rampShape != "linear") o.fail("ramp_rate_mm_s", "needs \"ramp_shape\": \"linear\"");
+    if (v.rampRateMmS > 0 && v.rampS > 0) o.fail("ramp_rate_mm_s", "give either ramp_s or ramp_rate_mm_s, not both");
+    v.massScale = o.number("mass_scale", v.massScale);
+    if (!(v.massScale > 0)) o.fail("mass_scale", "must be > 0");
+    v.historyIntervalS = o.number("history_interval_s", v.historyIntervalS);
+    if (v.historyIntervalS < 0) o.fail("history_interval_s", "must be ≥ 0");
     v.threads = o.integer("threads", v.threads);
     if (v.threads < 0) o.fail("threads", "must be ≥ 0");
     o.done();
@@ -282,6 +295,7 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     JsonObject o(top.value("outputs"), top.path("outputs"));
     s.outputs.result = o.string("result", s.outputs.result);
     s.outputs.report = o.string("report", s.outputs.report);
+    s.outputs.history = o.string("history", s.outputs.history);
     o.done();
   }
   top.done();

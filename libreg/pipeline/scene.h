@@ -63,6 +63,11 @@ struct SceneSolver {
   int loadSteps = 0;                        ///< Newton: initial load steps (0 = adaptive default)
   double durationS = 0;                     ///< explicit dynamics: simulated time, s
   double dampingPerS = 0;                   ///< explicit dynamics: mass-proportional damping, 1/s
+  std::string rampShape = "smooth";         ///< explicit dynamics: time history of loads and displacements: "smooth" | "linear" | "step"
+  double rampS = 0;                         ///< explicit dynamics: ramp duration, s (0 = duration_s; then hold)
+  double rampRateMmS = 0;                   ///< explicit dynamics: linear ramp at this rate of the largest prescribed |u|, mm/s (0 = use rampS)
+  double massScale = 1;                     ///< explicit dynamics: density multiplier (mass scaling for quasi-static rates)
+  double historyIntervalS = 0;              ///< explicit dynamics: time between history samples, s (0 = duration_s/1000)
   int threads = 0;                          ///< 0 = all cores
 };
 
@@ -70,6 +75,7 @@ struct SceneSolver {
 struct SceneOutputs {
   std::string result = "result.vtu";        ///< deformed state: point data displacement, cell data J, E, σ
   std::string report = "solve.json";        ///< the solver report
+  std::string history = "history.tsv";      ///< explicit dynamics: reaction force and kinetic energy vs time (+ .schema.tsv)
 };
 
 /// A parsed scene. Paths are absolute (resolved against the scene file's directory).

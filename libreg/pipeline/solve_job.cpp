@@ -10,6 +10,7 @@
 #include "core/units.h"
 #include "fem/boundary_conditions.h"
 #include "fem/dynamic_relaxation.h"
+#include "fem/explicit_dynamics.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
 #include "fem/surface_load.h"
@@ -19,6 +20,7 @@
 #include "mesh/rigid_surface_aabb.h"
 #include "mesh/surface_io.h"
 #include "pipeline/result_fields.h"
+#include "report/tsv_table.h"
 
 namespace brainshift {
 namespace {
@@ -54,7 +56,49 @@ nlohmann::json toJson(const SolveJobReport& r) {
   return j;
 }
 
+// Reaction force and kinetic energy vs time, in the scene's units (N, J).
+Table historyTable(const std::vector<ExplicitSample>& h) {
+  Table t;
+  t.columns = {{"time_s", "double", "time", "simulated time", "s"},
+               {"time_step_s", "double", "time step", "explicit time step in use", "s"},
+               {"reaction_x_N", "double", "reaction x", "force of the supports on the moving prescribed nodes, LPS x", "N"},
+               {"reaction_y_N", "double", "reaction y", "force of the supports on the moving prescribed nodes, LPS y", "N"},
+               {"reaction_z_N", "double", "reaction z", "force of the supports on the moving prescribed nodes, LPS z", "N"},
+               {"kinetic_energy_J", "double", "kinetic energy", "1/2 sum m |v|^2", "J"}};
+  for (const auto& s : h)  // µN → N, µJ → J
+    t.rows.push_back({formatCell(s.time, 9), formatCell(s.timeStep), formatCell(s.reaction.x() * 1e-6),
+                      formatCell(s.reaction.y() * 1e-6), formatCell(s.reaction.z() * 1e-6), formatCell(s.kinetic * 1e-6)});
+  return t;
+}
+
 }  // namespace
+
+ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc, const RigidSurface* skull,
+                                             const std::vector<int>& contactNodes, bool verbose) {
+  const SceneSolver& v = scene.solver;
+  ExplicitDynamicsOptions o;
+  o.endTime = v.durationS;
+  o.damping = v.dampingPerS;
+  o.massScale = v.massScale;
+  TimeHistory h;
+  h.shape = v.rampShape == "linear" ? TimeHistory::Shape::LinearRamp
+                                    : v.rampShape == "step" ? TimeHistory::Shape::Constant : TimeHistory::Shape::SmoothRamp;
+  h.rampTime = v.rampS > 0 ? v.rampS : v.durationS;
+  if (v.rampRateMmS > 0) {
+    double umax = 0;
+    for (const auto& p : bc.prescribed) umax = std::max(umax, p.u.norm());
+    if (!(umax > 0))
+      throw InputError(scene.source.string() + ": solver: ramp_rate_mm_s needs a non-zero prescribed displacement");
+    h.rampTime = umax / v.rampRateMmS;
+  }
+  o.displacementHistory = o.loadHistory = h;
+  if (v.maxIterations > 0) o.maxSteps = v.maxIterations;
+  o.history.enabled = true;
+  o.history.interval = v.historyIntervalS > 0 ? v.historyIntervalS : v.durationS / 1000;
+  o.contact = {skull, contactNodes};
+  o.verbose = verbose;
+  return o;
+}
 
 TetFormulation sceneFormulation(const Scene& scene) {
   if (scene.solver.element == "linear") return TetFormulation::Linear;
@@ -97,9 +141,6 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   rep.conditions = loads.summary;
   std::unique_ptr<RigidSurface> skull;
   if (loads.hasContact) {
-    if (scene.solver.type != "dynamic-relaxation")
-      throw InputError(scene.source.string() + ": boundary_conditions: contact is supported by the "
-                       "dynamic-relaxation solver only");
     skull = makeRigidSurface(loads.contactMeshExterior ? exteriorSurface(mesh) : readSurface(loads.contactSurface));
   }
   FeModelOptions mo;
@@ -111,6 +152,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
 
   t = Clock::now();
   Eigen::Matrix3Xd u;
+  std::vector<ExplicitSample> history;
   rep.solver = scene.solver.type;
   rep.element = scene.solver.element;
   if (scene.solver.type == "dynamic-relaxation") {
@@ -125,10 +167,13 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     if (scene.solver.loadSteps > 0) o.initialLoadSteps = scene.solver.loadSteps;
     if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
     o.verbose = verbose;
+    o.contact = {skull.get(), loads.contactNodes};
     rep.solve = solveNewton(model, bc, u, o);
   } else {
-    throw InputError(scene.source.string() + ": solver: 'explicit' dynamics is not available yet "
-                     "(use dynamic-relaxation or newton)");
+    const ExplicitDynamicsOptions o = sceneExplicitOptions(scene, bc, skull.get(), loads.contactNodes, verbose);
+    const ExplicitDynamicsResult r = solveExplicitDynamics(model, bc, u, o);
+    rep.solve = r.report;
+    history = r.history;
   }
   rep.stages.push_back({"solve", since(t)});
 
@@ -152,6 +197,12 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     const auto resultPath = resolveOut(scene.outputs.result);
     writeMeshVtu(mesh, resultPath, fields);
     rep.written.push_back(resultPath.string());
+  }
+  if (scene.solver.type == "explicit" && !scene.outputs.history.empty()) {
+    const auto historyPath = resolveOut(scene.outputs.history);
+    writeTsvTable(historyTable(history), historyPath);
+    rep.written.push_back(historyPath.string());
+    rep.written.push_back(schemaPathFor(historyPath).string());
   }
   const auto reportPath = resolveOut(scene.outputs.report);
   rep.written.push_back(reportPath.string());

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "fem/boundary_conditions.h"
+#include "fem/explicit_dynamics.h"
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
 #include "pipeline/scene.h"
@@ -28,6 +29,10 @@ struct SolveJobReport {
 std::vector<RegionMaterial> sceneRegions(const Scene& scene);
 /// Resolved scene loads in the solvers' form (pressures become consistent nodal loads of `model`).
 BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeModel& model, const TetMesh& mesh);
+/// Explicit-dynamics options of scene.solver (end time, damping, ramp, mass scaling, history
+/// sampling), with contact on `contactNodes` when `skull` is not null.
+ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc, const RigidSurface* skull,
+                                             const std::vector<int>& contactNodes, bool verbose);
 /// Element formulation named by scene.solver.element.
 TetFormulation sceneFormulation(const Scene& scene);
 

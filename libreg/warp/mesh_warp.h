@@ -10,6 +10,11 @@
 namespace brainshift {
 
 /// What the field holds at voxels that no deformed tet covers.
+/// Zero is the physically right value for brain shift: the mesh is the brain (and what
+/// moves with it), everything outside it — CSF rim, skull, scalp, air — is rigidly attached
+/// to the head and does not move between the preop and intraop images, so those voxels
+/// resample from where they are. (A gap can open between the deformed brain surface and the
+/// skull; it too resamples in place, i.e. shows the preop CSF/skull there.)
 enum class OutsideMesh {
   Zero,  ///< d = 0: tissue outside the model (skull, scalp) does not move
 };
@@ -30,6 +35,16 @@ struct MeshWarpReport {
 /// tet t = φ(T), d(x) = φ⁻¹(x) − x with φ⁻¹(x) = Σ_a b_a X_a, where b are the barycentric
 /// coordinates of x in the deformed nodes x_a = X_a + u_a. So x + d(x) is the preop point
 /// that moved to x. u: 3×nodeCount, mm (only the 4 corner nodes of each tet are used).
+/// Equivalently d(x) = −Σ b_a u_a. Where φ is affine (e.g. a rigid motion) the field is
+/// exact; elsewhere it is the exact inverse of the piecewise-linear FE map.
+///
+/// Algorithm: each deformed tet with J > 0 is rasterised over the voxel centres of its
+/// bounding box, barycentrics from the precomputed inverse of its deformed edge matrix in
+/// index space; the voxels of each k-plane are filled by one thread visiting the tets in
+/// id order, so a voxel on a shared face (or inside overlapping tets) belongs to the lowest
+/// tet id containing it: race-free, and the same field for any number of OpenMP threads.
+/// Tets with J ≤ 0 are skipped and counted (report->invertedTets); the voxels only they
+/// cover get the OutsideMesh value. Throws InputError when u does not have one column per node.
 DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
                                       const MeshWarpOptions& options = {}, MeshWarpReport* report = nullptr);
 

@@ -11,6 +11,9 @@ enum class Interpolation {
 };
 
 /// out(x) = moving(x + d(x)) on field.geometry; points outside `moving` get `defaultValue`.
+/// x and d are LPS mm; `moving` may have any grid (origin, spacing, direction): the lookup
+/// goes through physical coordinates (itk::ResampleImageFilter + DisplacementFieldTransform).
+/// Throws InputError when an image's data does not match its geometry.
 ScalarImage resampleImage(const ScalarImage& moving, const DisplacementImage& field,
                           Interpolation interpolation = Interpolation::Linear, float defaultValue = 0.0f);
 

@@ -78,3 +78,50 @@ TEST(Contact, FrictionlessPlaneEqualsRollerSupport) {
   EXPECT_LT(err, 1e-3);
   EXPECT_GT(lowest, -1e-12);
 }
+
+// The same tilted-plane scene solved by Newton with augmented-Lagrangian contact: equal to
+// the rotated roller solution and to dynamic relaxation within DR's tolerance.
+TEST(Contact, NewtonFrictionlessPlaneEqualsRollerSupportAndDynamicRelaxation) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const TetMesh mesh = jitteredBox(3, 10.0 / 3);
+  const Material mat = NeoHookean::fromYoungPoisson(3000, 0.45);
+  BoundaryConditions ref;
+  std::vector<int> bottom;
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    const Eigen::Vector3d x = mesh.X.col(n);
+    if (x.z() < 1e-9) {
+      ref.prescribed.push_back({n, Eigen::Vector3d::Zero(), {false, false, true}});
+      bottom.push_back(n);
+    }
+    if (x.z() > 10 - 1e-9) ref.prescribed.push_back({n, Eigen::Vector3d(0, 0, -1), {true, true, true}});
+  }
+  const FeModel model0(mesh, {{1, mat, 1e-3}});
+  Eigen::Matrix3Xd u0;
+  ASSERT_TRUE(solveNewton(model0, ref, u0).converged());
+  TetMesh rotated = mesh;
+  rotated.X = R * mesh.X;
+  const FeModel model(rotated, {{1, mat, 1e-3}});
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.X(2, n) > 10 - 1e-9) bc.prescribed.push_back({n, R * Eigen::Vector3d(0, 0, -1), {true, true, true}});
+  const Plane plane(Eigen::Vector3d::Zero(), -R.col(2));
+  NewtonOptions no;
+  no.contact = {&plane, bottom};
+  Eigen::Matrix3Xd un;
+  const SolveReport rn = solveNewton(model, bc, un, no);
+  ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
+  DynamicRelaxationOptions dro;
+  dro.tolerance = 1e-4;
+  dro.contact = {&plane, bottom};
+  Eigen::Matrix3Xd ud;
+  ASSERT_TRUE(solveDynamicRelaxation(model, bc, ud, dro).converged());
+  const double errRollers = (un - R * u0).colwise().norm().maxCoeff();
+  const double errDR = (un - ud).colwise().norm().maxCoeff();
+  double lowest = 1e9;
+  for (int i = 0; i < model.nodeCount(); ++i) lowest = std::min(lowest, R.col(2).dot(rotated.X.col(i) + un.col(i)));
+  std::printf("Newton contact vs rollers %.2e mm, vs DR %.2e mm, lowest node %.1e mm\n%s\n", errRollers, errDR, lowest,
+              rn.message.c_str());
+  EXPECT_LT(errRollers, 1e-6);
+  EXPECT_LT(errDR, dro.tolerance);
+  EXPECT_GT(lowest, -no.contactTolerance);
+}

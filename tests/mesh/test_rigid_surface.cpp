@@ -51,3 +51,68 @@ TEST(RigidSurface, OpenSurfaceIsRefused) {
   s.F.conservativeResize(3, 10);
   EXPECT_THROW(makeRigidSurface(s), InputError);
 }
+
+namespace {
+// Closed latitude–longitude sphere of radius r (outward triangles), poles included.
+TriangleSurface uvSphere(double r, int rings, int segments) {
+  TriangleSurface s;
+  const int nv = 2 + (rings - 1) * segments;
+  s.V.resize(3, nv);
+  s.V.col(0) << 0, 0, r;
+  s.V.col(nv - 1) << 0, 0, -r;
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+      s.V.col(1 + (i - 1) * segments + j) << r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph),
+          r * std::cos(th);
+    }
+  std::vector<Eigen::Vector3i> F;
+  auto v = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
+  for (int j = 0; j < segments; ++j) {
+    F.emplace_back(0, v(1, j), v(1, j + 1));
+    F.emplace_back(nv - 1, v(rings - 1, j + 1), v(rings - 1, j));
+    for (int i = 1; i < rings - 1; ++i) {
+      F.emplace_back(v(i, j), v(i + 1, j), v(i + 1, j + 1));
+      F.emplace_back(v(i, j), v(i + 1, j + 1), v(i, j + 1));
+    }
+  }
+  s.F.resize(3, static_cast<Eigen::Index>(F.size()));
+  for (std::size_t f = 0; f < F.size(); ++f) s.F.col(static_cast<Eigen::Index>(f)) = F[f];
+  return s;
+}
+}  // namespace
+
+// Cached queries (the contact solver's path) must give exactly the uncached answer for a
+// point that wanders on, inside and outside the surface, including across cache refreshes.
+TEST(RigidSurface, CachedQueryEqualsTreeQueryAlongRandomWalks) {
+  const TriangleSurface sphere = uvSphere(50, 24, 48);
+  const auto S = makeRigidSurface(sphere);
+  std::srand(7);
+  auto rnd = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  int refreshed = 0, insideSkips = 0;
+  for (int walk = 0; walk < 40; ++walk) {
+    // Start on a surface vertex (as a contact node of the mesh exterior does).
+    Eigen::Vector3d x = sphere.V.col(std::rand() % sphere.V.cols());
+    SurfaceQueryCache cache;
+    for (int step = 0; step < 300; ++step) {
+      x += 0.08 * Eigen::Vector3d(rnd(), rnd(), rnd());
+      if (cache.provablyInside(x)) {
+        ++insideSkips;
+        EXPECT_LT(S->query(x).signedDistance, 0);
+        continue;
+      }
+      const Eigen::Vector3d before = cache.centre;
+      const SurfaceQuery a = S->queryCached(x, cache), b = S->query(x);
+      refreshed += !(before.array() == cache.centre.array()).all();
+      ASSERT_NEAR(a.signedDistance, b.signedDistance, 1e-9) << "walk " << walk << " step " << step;
+      ASSERT_LT((a.closest - b.closest).norm(), 1e-7);
+      ASSERT_NEAR(a.normal.norm(), 1.0, 1e-12);
+      // The sign agrees with the smooth sphere away from its facets' chord error (~0.2 mm).
+      if (std::abs(x.norm() - 50) > 0.3) {
+        EXPECT_EQ(a.signedDistance > 0, x.norm() > 50);
+      }
+    }
+  }
+  EXPECT_GT(refreshed, 40);      // the walks left their caches' reach
+  EXPECT_GT(insideSkips, 100);   // and went inside far enough to skip queries
+}

@@ -5,6 +5,7 @@
 #include "fem/box_mesh.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
+#include "fem/newton_solver.h"
 #include "mesh/rigid_surface_aabb.h"
 
 using namespace brainshift;
@@ -60,4 +61,34 @@ TEST(Contact, BlockStopsAtARigidWallAndSlidesFreely) {
   for (int i : face) normal += f(0, i), tangential = std::max(tangential, f.col(i).tail<2>().norm());
   EXPECT_LT(normal, 0);
   EXPECT_LT(tangential, 1e-3 * std::abs(normal)) << "tangential reaction " << tangential << " vs normal total " << normal;
+}
+
+// The same wall scene with Newton (augmented-Lagrangian contact) gives DR's answer.
+TEST(Contact, NewtonMatchesDynamicRelaxationAtARigidWall) {
+  BoxMeshOptions bo;
+  bo.nx = bo.ny = bo.nz = 4;
+  const TetMesh mesh = boxMesh(bo);
+  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-3}});
+  const auto wall = makeRigidSurface(boxSurface({-5, -5, -5}, {11, 15, 15}));
+  BoundaryConditions bc;
+  std::vector<int> face;
+  for (int i = 0; i < mesh.nodeCount(); ++i) {
+    if (mesh.X(0, i) < 1e-9) bc.prescribed.push_back({i, Eigen::Vector3d(3, 0, 0), {true, true, true}});
+    if (mesh.X(0, i) > 10 - 1e-9) face.push_back(i);
+  }
+  DynamicRelaxationOptions o;
+  o.tolerance = 1e-5;
+  o.contact = {wall.get(), face};
+  Eigen::Matrix3Xd ud, un;
+  ASSERT_TRUE(solveDynamicRelaxation(model, bc, ud, o).converged());
+  NewtonOptions no;
+  no.contact = {wall.get(), face};
+  const SolveReport rn = solveNewton(model, bc, un, no);
+  ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
+  const Eigen::Matrix3Xd x = mesh.X + un;
+  EXPECT_LE(x.row(0).maxCoeff(), 11 + no.contactTolerance) << "a node went through the wall";
+  for (int i : face) EXPECT_NEAR(x(0, i), 11.0, 1e-5) << "contact node " << i << " not on the wall";
+  const double diff = (un - ud).colwise().norm().maxCoeff();
+  std::printf("wall: Newton vs DR max nodal difference %.2e mm\n%s\n", diff, rn.message.c_str());
+  EXPECT_LT(diff, o.tolerance);
 }

@@ -2,6 +2,7 @@
 // cortex sinking 8 mm, base fixed) meshed at several sizes and solved by dynamic
 // relaxation. Prints a table (ns per tet per internal-force pass, passes to converge, wall
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
+// [--eigen-iterations N] (0: DR steps from the rigorous element bound only)
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -27,16 +28,18 @@ int main(int argc, char** argv) {
   std::string csv = "bench_solve.csv";
   std::vector<double> sizes{4, 3, 2};
   double tolerance = 0.01;
+  int eigenIterations = DynamicRelaxationOptions{}.maxEigenIterations;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) csv = argv[++i];
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
+    else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
     else if (a == "--sizes" && i + 1 < argc) {
       sizes.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N]\n");
       return 2;
     }
   }
@@ -69,12 +72,14 @@ int main(int argc, char** argv) {
     const double nsPerTet = since(t) / passes / model.elementCount() * 1e9;
     DynamicRelaxationOptions o;
     o.tolerance = tolerance;
+    o.maxEigenIterations = eigenIterations;
     t = Clock::now();
     const SolveReport r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
     const double tSolve = since(t);
     const double maxU = u.colwise().norm().maxCoeff();
     std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f\n", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
                 nsPerTet, r.iterations, tSolve, toString(r.status), maxU, r.minJ);
+    std::fprintf(stderr, "  %s\n", r.message.c_str());
     std::fflush(stdout);
     out << s << ',' << mesh.nodeCount() << ',' << mesh.tetCount() << ',' << tMesh << ',' << nsPerTet << ','
         << r.iterations << ',' << tSolve << ',' << toString(r.status) << ',' << r.errorEstimate << ',' << maxU << ','

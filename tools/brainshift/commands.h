@@ -8,6 +8,9 @@ namespace brainshift::cli {
 void addPhantomCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
 void addSolveCommand(CLI::App& app);
+void addRegisterCommand(CLI::App& app);
+/// Slicer CLI-module XML of `register` (also printed by `brainshift --xml`).
+const char* registerXml();
 
 /// Thrown by a command whose computation ended with a failure status (exit code 4).
 struct NumericalFailure : std::runtime_error {

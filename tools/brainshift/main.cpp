@@ -10,6 +10,11 @@
 
 int main(int argc, char** argv) {
   using namespace brainshift;
+  // Slicer discovers CLI modules by running `<exe> --xml`.
+  if (argc == 2 && std::string(argv[1]) == "--xml") {
+    std::cout << cli::registerXml();
+    return kExitOk;
+  }
   CLI::App app{"brainshift: biomechanical brain-shift registration (LPS, mm, s, Pa)"};
   app.set_version_flag("--version", std::string("brainshift ") + BRAINSHIFT_VERSION);
   app.require_subcommand(1);
@@ -19,6 +24,7 @@ int main(int argc, char** argv) {
   cli::addPhantomCommand(app);
   cli::addMeshCommand(app);
   cli::addSolveCommand(app);
+  cli::addRegisterCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,130 @@
+#include "pipeline/intraop_evidence.h"
+
+#include <Eigen/LU>
+#include <map>
+#include <set>
+
+#include "core/error.h"
+#include "core/node_selection.h"
+#include "mesh/surface_io.h"
+#include "mesh/surface_projection.h"
+#include "report/markups_io.h"
+
+namespace brainshift {
+
+namespace {
+std::vector<int> exteriorNodes(const TetMesh& mesh) {
+  std::set<int> s;
+  for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f)
+    if (mesh.facetLabels(1, f) == 0)
+      for (int c = 0; c < 3; ++c) s.insert(mesh.facets(c, f));
+  return {s.begin(), s.end()};
+}
+
+// Barycentric coordinates of x in tet t (reference configuration).
+Eigen::Vector4d barycentric(const TetMesh& mesh, int t, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d X0 = mesh.X.col(mesh.tets(0, t));
+  Eigen::Matrix3d D;
+  for (int a = 0; a < 3; ++a) D.col(a) = mesh.X.col(mesh.tets(a + 1, t)) - X0;
+  const Eigen::Vector3d b = D.inverse() * (x - X0);
+  return {1 - b.sum(), b[0], b[1], b[2]};
+}
+
+// Vertex nearest to x among the tet containing x; −1 when x lies in no tet.
+int containingVertex(const TetMesh& mesh, const Eigen::Vector3d& x) {
+  for (int t = 0; t < mesh.tetCount(); ++t) {
+    const Eigen::Vector4d b = barycentric(mesh, t, x);
+    if (b.minCoeff() >= -1e-9) {
+      Eigen::Index best;
+      b.maxCoeff(&best);
+      return mesh.tets(static_cast<int>(best), t);
+    }
+  }
+  return -1;
+}
+}  // namespace
+
+EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, const EvidenceOptions& opt) {
+  if (ev.empty()) throw InputError("no intraop evidence given (a surface, landmark pairs or a node-displacement file)");
+  std::map<int, Eigen::Vector3d> driven;  // node → displacement; later evidence overrides
+  EvidenceLoads out;
+
+  if (!ev.surface.empty()) {
+    const TriangleSurface s = readSurface(ev.surface);
+    const std::vector<int> nodes = exteriorNodes(mesh);
+    Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(nodes.size()));
+    for (std::size_t k = 0; k < nodes.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = mesh.X.col(nodes[k]);
+    const bool alongNormal = opt.projection == SurfaceProjectionMode::MeanNormal;
+    const std::vector<SurfaceProjection> proj =
+        alongNormal ? projectAlongDirection(P, s, meanNormal(s)) : projectOntoSurface(P, s);
+    double maxShift = 0;
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      if (proj[k].onBoundary || proj[k].distance > opt.maxProjectionMm) continue;
+      driven[nodes[k]] = proj[k].closest - mesh.X.col(nodes[k]);
+      maxShift = std::max(maxShift, proj[k].distance);
+      ++out.surfaceNodes;
+    }
+    if (out.surfaceNodes == 0)
+      throw InputError(ev.surface.string() + ": the intraop surface does not touch the brain: no exterior node of the "
+                       "preop mesh projects inside it within " + std::to_string(opt.maxProjectionMm) + " mm");
+    out.summary.push_back("surface " + ev.surface.filename().string() + ": " + std::to_string(out.surfaceNodes) +
+                          " exterior nodes moved onto it (" +
+                          (alongNormal ? "along its mean normal" : "closest point") + ", max " + std::to_string(maxShift) + " mm)");
+  }
+
+  if (!ev.preopLandmarks.empty() || !ev.intraopLandmarks.empty()) {
+    if (ev.preopLandmarks.empty() || ev.intraopLandmarks.empty())
+      throw InputError("landmarks: both the preop and the intraop landmark files are needed (got only " +
+                       (ev.preopLandmarks.empty() ? ev.intraopLandmarks : ev.preopLandmarks).string() + ")");
+    const PointList pre = readPointList(ev.preopLandmarks), intra = readPointList(ev.intraopLandmarks);
+    if (pre.points.size() != intra.points.size() || pre.points.empty())
+      throw InputError(ev.intraopLandmarks.string() + ": " + std::to_string(intra.points.size()) +
+                       " landmarks do not pair with the " + std::to_string(pre.points.size()) + " of " +
+                       ev.preopLandmarks.string());
+    // Pair by label when labels are unique in both lists, else by order.
+    std::map<std::string, std::size_t> byLabel;
+    for (std::size_t k = 0; k < intra.points.size(); ++k) byLabel[intra.points[k].label] = k;
+    const bool useLabels = byLabel.size() == intra.points.size() && !byLabel.count("");
+    std::set<int> used;
+    for (std::size_t k = 0; k < pre.points.size(); ++k) {
+      std::size_t j = k;
+      if (useLabels) {
+        const auto it = byLabel.find(pre.points[k].label);
+        if (it == byLabel.end())
+          throw InputError(ev.intraopLandmarks.string() + ": no landmark labelled '" + pre.points[k].label + "'");
+        j = it->second;
+      }
+      const Eigen::Vector3d p = pre.points[k].lps;
+      const int node = containingVertex(mesh, p);
+      if (node < 0)
+        throw InputError(ev.preopLandmarks.string() + ": landmark '" + pre.points[k].label + "' at LPS (" +
+                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
+                         ") lies outside the brain mesh");
+      if (!used.insert(node).second)
+        throw InputError(ev.preopLandmarks.string() + ": landmarks '" + pre.points[k].label +
+                         "' and another share mesh node " + std::to_string(node) + " (closer than the mesh size)");
+      driven[node] = intra.points[j].lps - p;
+      ++out.landmarkNodes;
+    }
+    out.summary.push_back("landmarks " + ev.preopLandmarks.filename().string() + " → " +
+                          ev.intraopLandmarks.filename().string() + ": " + std::to_string(out.landmarkNodes) +
+                          " nodes (paired by " + (useLabels ? "label" : "order") + ")");
+  }
+
+  if (!ev.nodeDisplacements.empty()) {
+    const NodeDisplacements nd = readNodeDisplacements(ev.nodeDisplacements, mesh.nodeCount());
+    for (std::size_t k = 0; k < nd.ids.size(); ++k) driven[nd.ids[k]] = nd.u.col(static_cast<Eigen::Index>(k));
+    out.fileNodes = static_cast<int>(nd.ids.size());
+    out.summary.push_back("node displacements " + ev.nodeDisplacements.filename().string() + ": " +
+                          std::to_string(out.fileNodes) + " nodes");
+  }
+
+  out.u.resize(3, static_cast<Eigen::Index>(driven.size()));
+  for (const auto& [node, d] : driven) {
+    out.u.col(static_cast<Eigen::Index>(out.ids.size())) = d;
+    out.ids.push_back(node);
+  }
+  return out;
+}
+
+}  // namespace brainshift

@@ -1,0 +1,60 @@
+#pragma once
+// Loads from intraoperative evidence (DESIGN.md §2): where the exposed brain surface went,
+// landmark pairs, or explicit node displacements, turned into prescribed nodal displacements
+// of the preop mesh.
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/tet_mesh.h"
+
+namespace brainshift {
+
+/// Intraop evidence; any non-empty combination. Files are LPS unless they say otherwise.
+struct IntraopEvidence {
+  std::filesystem::path surface;            ///< exposed-cortex surface (.vtp/.vtk/.stl) inside the craniotomy
+  std::filesystem::path preopLandmarks;     ///< landmarks in the preop image (.mrk.json/.fcsv)
+  std::filesystem::path intraopLandmarks;   ///< the same landmarks intraoperatively (paired by label, else by order)
+  std::filesystem::path nodeDisplacements;  ///< `id ux uy uz` lines for mesh nodes, mm
+
+  bool empty() const { return surface.empty() && preopLandmarks.empty() && nodeDisplacements.empty(); }
+};
+
+/// How exterior nodes are moved onto the intraop surface.
+enum class SurfaceProjectionMode {
+  MeanNormal,    ///< along the surface's mean normal (the direction the exposed cortex sank)
+  ClosestPoint,  ///< to the closest surface point
+};
+
+struct EvidenceOptions {
+  SurfaceProjectionMode projection = SurfaceProjectionMode::MeanNormal;  ///< node-to-surface correspondence
+  double maxProjectionMm = 25.0;  ///< exterior nodes farther than this from the surface are not driven, mm
+};
+
+/// Prescribed displacements from the evidence, one per driven node.
+struct EvidenceLoads {
+  std::vector<int> ids;               ///< driven mesh nodes (unique)
+  Eigen::Matrix3Xd u;                 ///< 3×ids.size() displacements, LPS mm
+  int surfaceNodes = 0;               ///< nodes driven by the surface
+  int landmarkNodes = 0;              ///< nodes driven by landmark pairs
+  int fileNodes = 0;                  ///< nodes driven by the node-displacement file
+  std::vector<std::string> summary;   ///< one line per evidence: file and nodes driven
+};
+
+/// Resolves the evidence on the preop mesh:
+/// - surface: exterior nodes (facets with outside label 0) whose line along the surface's
+///   area-weighted mean normal n̄ meets the surface within maxProjectionMm move to that
+///   intersection (MeanNormal); nodes whose line misses it lie outside the craniotomy and
+///   are not driven. n̄ is the direction the exposed cortex sank as a whole; moving along it
+///   keeps neighbouring nodes from crossing over the gyri, which closest-point projection
+///   does once the shift exceeds the sulcal depth (ClosestPoint: to the closest point, when
+///   that point is not on the surface's rim).
+/// - landmark pairs: the mesh vertex nearest to each preop landmark (which must lie inside
+///   the mesh) gets the landmark's displacement, overriding a surface value there.
+/// - node file: displacements as given (override both).
+/// Throws InputError naming the file: a surface that drives no node (does not touch the
+/// brain), a landmark outside the mesh, unpaired landmark lists, two landmarks on one node.
+EvidenceLoads evidenceLoads(const IntraopEvidence& evidence, const TetMesh& mesh, const EvidenceOptions& options = {});
+
+}  // namespace brainshift

@@ -1,0 +1,259 @@
+#include "pipeline/register_job.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "fem/boundary_conditions.h"
+#include "fem/dynamic_relaxation.h"
+#include "fem/fe_model.h"
+#include "image/image_io.h"
+#include "image/labelmap.h"
+#include "image/segmentation_io.h"
+#include "materials/bimodular.h"
+#include "mesh/image_mesher.h"
+#include "mesh/mesh_io.h"
+#include "mesh/rigid_surface_aabb.h"
+#include "pipeline/output_staging.h"
+#include "report/figures.h"
+#include "report/landmark_error.h"
+#include "report/markups_io.h"
+#include "report/report_tables.h"
+#include "report/structure_report.h"
+#include "warp/displacement_field_io.h"
+#include "warp/mesh_warp.h"
+
+namespace brainshift {
+
+namespace fs = std::filesystem;
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::set<int> exteriorNodes(const TetMesh& mesh, int ownerLabel = -1) {
+  std::set<int> s;
+  for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f)
+    if (mesh.facetLabels(1, f) == 0 && (ownerLabel < 0 || mesh.facetLabels(0, f) == ownerLabel))
+      for (int c = 0; c < 3; ++c) s.insert(mesh.facets(c, f));
+  return s;
+}
+
+// Exterior nodes of `label` (or of the whole mesh when it has none) within `heightMm`
+// above their lowest point (LPS z is superior).
+std::vector<int> inferiorEndNodes(const TetMesh& mesh, Label label, double heightMm) {
+  std::set<int> candidates = exteriorNodes(mesh, label);
+  if (candidates.empty()) candidates = exteriorNodes(mesh);
+  double zMin = INFINITY;
+  for (int n : candidates) zMin = std::min(zMin, mesh.X(2, n));
+  std::vector<int> out;
+  for (int n : candidates)
+    if (mesh.X(2, n) <= zMin + heightMm) out.push_back(n);
+  return out;
+}
+
+Rgb segmentColour(Label l) {
+  static const Rgb table[] = {{128, 174, 128}, {216, 101, 79}, {230, 220, 70}, {183, 156, 220},
+                              {111, 184, 210}, {241, 214, 145}, {177, 122, 101}};
+  return table[(l - 1) % 7];
+}
+
+void writeJson(const nlohmann::json& j, const fs::path& path) {
+  writeAtomically(path, [&](const fs::path& tmp) {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f) throw OutputError(path.string() + ": write failed");
+  });
+}
+
+nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
+                         int nodes, int tets) {
+  nlohmann::json phases = nlohmann::json::object();
+  for (const auto& p : s.timings) phases[p.name] = p.seconds;
+  nlohmann::json j = {{"status", toString(s.status)},     {"converged", s.converged()},
+                      {"message", s.message},             {"solver", "dynamic-relaxation"},
+                      {"element", "averaged-pressure"},   {"iterations", s.iterations},
+                      {"error_estimate_mm", s.errorEstimate}, {"residual_uN", s.residual},
+                      {"min_J", s.minJ},                  {"nodes", nodes},
+                      {"tets", tets},                     {"evidence", loads.summary},
+                      {"boundary_conditions", conditions}, {"solver_phases_s", phases}};
+  if (s.invertedElement >= 0)
+    j["inverted_element"] = {{"id", s.invertedElement},
+                             {"reference_centroid_lps_mm",
+                              {s.invertedPosition[0], s.invertedPosition[1], s.invertedPosition[2]}}};
+  return j;
+}
+}  // namespace
+
+RegistrationOutcome runRegistration(const RegistrationInputs& in, const RegistrationOptions& opt, const fs::path& outDir) {
+  RegistrationOutcome outcome;
+  RegistrationReport& rep = outcome.report;
+  auto stage = [&](const char* name, Clock::time_point t0) {
+    rep.timings.push_back({name, since(t0)});
+    if (opt.verbose) std::fprintf(stderr, "[register] %-8s %7.2f s\n", name, rep.timings.back().seconds);
+  };
+  auto say = [&](const std::string& s) {
+    if (opt.verbose) std::fprintf(stderr, "[register] %s\n", s.c_str());
+  };
+  if (in.preopImage.empty()) throw InputError("--preop: the preop image is required");
+  if (in.preopLabels.empty()) throw InputError("--labels: the preop labelmap is required");
+
+  // --- read ------------------------------------------------------------------------
+  auto t = Clock::now();
+  const ScalarImage preop = readScalarImage(in.preopImage);
+  const LabelImage labels = readLabelImage(in.preopLabels);
+  requireLabels(labels, opt.meshLabels, in.preopLabels.string());
+  LabelImage intraopLabels;
+  const bool haveIntraopLabels = !in.intraopLabels.empty();
+  if (haveIntraopLabels) intraopLabels = readLabelImage(in.intraopLabels);
+  ImageGeometry grid = preop.geometry;
+  if (!in.intraopImage.empty()) grid = readScalarImage(in.intraopImage).geometry;
+  else if (haveIntraopLabels) grid = intraopLabels.geometry;
+  stage("read", t);
+
+  // --- mesh ------------------------------------------------------------------------
+  t = Clock::now();
+  ImageMeshOptions mo;
+  mo.sizeMm = opt.meshSizeMm;
+  mo.labels = opt.meshLabels;
+  const TetMesh mesh = meshLabelImage(labels, mo);
+  stage("mesh", t);
+  say(std::to_string(mesh.nodeCount()) + " nodes, " + std::to_string(mesh.tetCount()) + " tets");
+
+  // --- loads -----------------------------------------------------------------------
+  t = Clock::now();
+  const EvidenceLoads loads = evidenceLoads(in.evidence, mesh, opt.evidence);
+  for (const auto& s : loads.summary) say(s);
+  const std::set<int> driven(loads.ids.begin(), loads.ids.end());
+  BoundaryConditions bc;
+  for (int n : inferiorEndNodes(mesh, opt.fixedLabel, opt.fixedInferiorMm))
+    if (!driven.count(n)) bc.fixedNodes.push_back(n);
+  for (std::size_t k = 0; k < loads.ids.size(); ++k)
+    bc.prescribed.push_back({loads.ids[k], loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
+  std::vector<std::string> conditions = loads.summary;
+  conditions.push_back(std::to_string(bc.fixedNodes.size()) + " exterior nodes fixed within " +
+                       std::to_string(opt.fixedInferiorMm) + " mm of the inferior end of label " +
+                       std::to_string(opt.fixedLabel));
+  std::unique_ptr<RigidSurface> skull;
+  ContactConstraint contact;
+  if (opt.skullContact) {
+    skull = makeRigidSurface(exteriorSurface(mesh));
+    const std::set<int> fixed(bc.fixedNodes.begin(), bc.fixedNodes.end());
+    for (int n : exteriorNodes(mesh))
+      if (!driven.count(n) && !fixed.count(n)) contact.nodes.push_back(n);
+    contact.surface = skull.get();
+    conditions.push_back(std::to_string(contact.nodes.size()) +
+                         " exterior nodes in frictionless contact with the preop brain outline");
+  }
+  std::vector<RegionMaterial> regions;
+  std::set<int> meshLabelSet(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
+  for (int l : meshLabelSet) regions.push_back({l, Bimodular{}, 1.0e-3});
+  FeModelOptions fo;
+  fo.formulation = TetFormulation::NodalAveragedPressure;
+  const FeModel model(mesh, regions, fo);
+  stage("setup", t);
+
+  // --- solve -----------------------------------------------------------------------
+  t = Clock::now();
+  DynamicRelaxationOptions dro;
+  dro.tolerance = opt.toleranceMm;
+  dro.contact = contact;
+  Eigen::Matrix3Xd u;
+  outcome.solve = solveDynamicRelaxation(model, bc, u, dro);
+  stage("solve", t);
+  say(outcome.solve.message);
+
+  OutputStaging staging(outDir);
+  const nlohmann::json sj = solveJson(outcome.solve, loads, conditions, mesh.nodeCount(), mesh.tetCount());
+  writeJson(sj, staging.file("solve.json"));
+  if (!outcome.solve.converged()) {
+    outcome.written = staging.commit();
+    return outcome;
+  }
+
+  // --- warp ------------------------------------------------------------------------
+  t = Clock::now();
+  MeshWarpReport wr;
+  const DisplacementImage field = meshResamplingField(mesh, u, grid, {}, &wr);
+  const ScalarImage warped = resampleImage(preop, field, opt.interpolation);
+  const LabelImage warpedLabels = resampleLabels(labels, field);
+  stage("warp", t);
+
+  // --- outputs ---------------------------------------------------------------------
+  t = Clock::now();
+  writeScalarImage(warped, staging.file("warped_t1.nrrd"));
+  writeLabelImage(warpedLabels, staging.file("warped_labels.nrrd"));
+  std::vector<SegmentInfo> segments;
+  for (Label l : opt.meshLabels) {
+    const auto it = opt.names.find(l);
+    segments.push_back({l, it != opt.names.end() ? it->second : "label" + std::to_string(l), segmentColour(l)});
+  }
+  writeSegmentation(warpedLabels, segments, staging.file("warped_labels.seg.nrrd"));
+  writeDisplacementFieldH5(field, staging.file("displacement_field.h5"));
+  writeDisplacementFieldNrrd(field, staging.file("displacement_field.nrrd"));
+  MeshFields mf;
+  mf.point.push_back({"displacement", u});
+  writeMeshVtu(mesh, staging.file("mesh_preop.vtu"), mf);
+  TetMesh deformed = mesh;
+  deformed.X += u;
+  writeMeshVtu(deformed, staging.file("mesh_intraop.vtu"), mf);
+  stage("write", t);
+
+  // --- report ----------------------------------------------------------------------
+  t = Clock::now();
+  rep.caseName = "brainshift registration of " + in.preopImage.filename().string();
+  std::vector<StructureSpec> specs;
+  for (const auto& s : segments) specs.push_back({s.value, s.name});
+  rep.structures = structureReports(labels, warpedLabels, haveIntraopLabels ? &intraopLabels : nullptr, specs);
+  if (!in.evidence.preopLandmarks.empty())
+    rep.landmarks = landmarkErrors(readPointList(in.evidence.preopLandmarks),
+                                   readPointList(in.evidence.intraopLandmarks), field,
+                                   in.evidence.preopLandmarks.string(), in.evidence.intraopLandmarks.string());
+  const Eigen::VectorXd un = u.colwise().norm();
+  rep.maxDisplacementMm = un.maxCoeff();
+  rep.meanDisplacementMm = un.mean();
+  rep.minJacobian = outcome.solve.minJ;
+  for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
+  rep.drivenNodes = loads.ids.size();
+  rep.modelled = std::to_string(mesh.tetCount()) + " averaged-pressure tets (" + std::to_string(opt.meshSizeMm) +
+                 " mm) of labels";
+  for (int l : meshLabelSet) rep.modelled += " " + std::to_string(l);
+  rep.modelled += ", bi-modular (E 1800 Pa compression / 900 Pa extension), " +
+                  std::string(opt.skullContact ? "frictionless skull contact, " : "") +
+                  "inferior end of label " + std::to_string(opt.fixedLabel) + " fixed; dynamic relaxation to " +
+                  std::to_string(opt.toleranceMm) + " mm (" + std::to_string(outcome.solve.iterations) + " steps)";
+
+  if (opt.figures) {
+    Eigen::Vector3d centre = grid.indexToPhysical(Eigen::Vector3d(grid.size[0], grid.size[1], grid.size[2]) / 2);
+    for (const auto& s : rep.structures)
+      if (s.label == opt.figureLabel) centre = s.predictedCog;
+    const ScalarImage* background = &warped;
+    ScalarImage intraopT1;
+    if (!in.intraopImage.empty()) {
+      intraopT1 = readScalarImage(in.intraopImage);
+      background = &intraopT1;
+    }
+    std::vector<ContourLayer> contours;
+    for (Label l : {Label(2), opt.figureLabel}) {
+      contours.push_back({&labels, l, {255, 60, 60}});           // preop: red
+      contours.push_back({&warpedLabels, l, {60, 255, 60}});     // predicted: green
+      if (haveIntraopLabels) contours.push_back({&intraopLabels, l, {80, 160, 255}});  // intraop: blue
+    }
+    writeSectionFigure(*background, contours, centre, SectionPlane::Axial, staging.file("figure_axial.png"));
+    writeSectionFigure(*background, contours, centre, SectionPlane::Coronal, staging.file("figure_coronal.png"));
+    writeDisplacementFigure(field, contours, centre, SectionPlane::Coronal, staging.file("figure_displacement.png"));
+    rep.figures = {"figure_axial.png", "figure_coronal.png", "figure_displacement.png"};
+  }
+  stage("report", t);
+  // The report's own files go in last (they state every stage's time, their own excluded).
+  const ReportFiles rf = writeReport(rep, staging.directory(), "report");
+  for (const auto& f : rf.files) staging.adopt(f.filename().string());
+  outcome.written = staging.commit();
+  return outcome;
+}
+
+}  // namespace brainshift

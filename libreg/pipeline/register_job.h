@@ -1,0 +1,62 @@
+#pragma once
+// `brainshift register`: preop labels → mesh → loads from intraop evidence → solve (skull
+// contact, brainstem end fixed) → dense resampling field → warped preop T1 and labels →
+// report (DESIGN.md §2). Each stage is a library call; this chains and times them.
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/image_grid.h"
+#include "fem/solve_report.h"
+#include "pipeline/intraop_evidence.h"
+#include "report/registration_report.h"
+#include "warp/resample.h"
+
+namespace brainshift {
+
+/// Input files. All images LPS with their own geometry; they need not share a grid.
+struct RegistrationInputs {
+  std::filesystem::path preopImage;     ///< preop T1 (.nrrd/.nii.gz/.mha)
+  std::filesystem::path preopLabels;    ///< preop labelmap (integer .nrrd/.nii.gz)
+  IntraopEvidence evidence;             ///< what drives the model
+  std::filesystem::path intraopLabels;  ///< observed intraop labelmap (optional: report only, never a load)
+  std::filesystem::path intraopImage;   ///< image whose grid the outputs use (optional; else intraopLabels', else the preop grid)
+};
+
+/// Model and output choices; the defaults are the registration model of DESIGN.md §3.
+struct RegistrationOptions {
+  double meshSizeMm = 4.0;                 ///< CGAL cell size, mm
+  std::vector<Label> meshLabels{1, 2, 3, 4};  ///< labels meshed (the brain); others are outside
+  std::map<Label, std::string> names{{1, "parenchyma"}, {2, "ventricles"}, {3, "tumour"}, {4, "brainstem"}};  ///< structure names
+  Label fixedLabel = 4;                    ///< label whose inferior end is fixed (brainstem); absent: the mesh's inferior end
+  double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm
+  bool skullContact = true;                ///< undriven exterior nodes slide frictionlessly inside the preop brain outline
+  double toleranceMm = 0.01;               ///< dynamic-relaxation displacement error bound, mm
+  EvidenceOptions evidence;                ///< surface projection limits
+  Interpolation interpolation = Interpolation::Linear;  ///< T1 resampling
+  Label figureLabel = 3;                   ///< sections of the figures pass through this label's COG (tumour); absent: the brain's
+  bool figures = true;                     ///< write PNG figures
+  bool verbose = false;                    ///< progress on stderr
+};
+
+/// What a registration did.
+struct RegistrationOutcome {
+  SolveReport solve;                       ///< the solver's report
+  RegistrationReport report;               ///< the report written (empty structures if the solve failed)
+  std::vector<std::filesystem::path> written;  ///< files written into the output directory
+};
+
+/// Runs the whole job into `outDir` (created if missing). Outputs are staged in a hidden
+/// temporary directory and moved into `outDir` only when everything succeeded, so a failure
+/// leaves no partial set. When the solve does not converge only `solve.json` is written and
+/// the outcome carries the status. Throws InputError naming the file or option on bad input.
+///
+/// Outputs: warped_t1.nrrd, warped_labels.nrrd, warped_labels.seg.nrrd, displacement_field.h5
+/// and .nrrd (resampling convention: x + d(x) is the preop point), mesh_preop.vtu and
+/// mesh_intraop.vtu (point data displacement), report.{json,md}, report_*.tsv + .schema.tsv,
+/// cog_*.mrk.json, figure_{axial,coronal,displacement}.png, solve.json.
+RegistrationOutcome runRegistration(const RegistrationInputs& inputs, const RegistrationOptions& options,
+                                    const std::filesystem::path& outDir);
+
+}  // namespace brainshift

@@ -1,0 +1,97 @@
+#include "pipeline/registration_scene.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "pipeline/json_reader.h"
+
+namespace brainshift {
+
+namespace fs = std::filesystem;
+
+RegistrationScene readRegistrationScene(const fs::path& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path.string() + ": cannot open the registration scene");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string() + ": not valid JSON: " + e.what());
+  }
+  const fs::path base = path.parent_path();
+  RegistrationScene s;
+  JsonObject top(j, path.string());
+  auto file = [&](JsonObject& o, const std::string& key, bool required) -> fs::path {
+    if (!required && !o.has(key)) return {};
+    fs::path p = o.string(key);
+    if (p.is_relative()) p = base / p;
+    if (!fs::exists(p)) o.fail(key, "file not found: " + p.string());
+    return p;
+  };
+  {
+    JsonObject preop(top.value("preop"), top.path("preop"));
+    s.inputs.preopImage = file(preop, "image", true);
+    s.inputs.preopLabels = file(preop, "labels", true);
+    preop.done();
+  }
+  {
+    JsonObject in(top.value("intraop"), top.path("intraop"));
+    s.inputs.evidence.surface = file(in, "surface", false);
+    s.inputs.evidence.nodeDisplacements = file(in, "node_displacements", false);
+    s.inputs.intraopLabels = file(in, "labels", false);
+    s.inputs.intraopImage = file(in, "image", false);
+    if (in.has("landmarks")) {
+      JsonObject lm(in.value("landmarks"), in.path("landmarks"));
+      s.inputs.evidence.preopLandmarks = file(lm, "preop", true);
+      s.inputs.evidence.intraopLandmarks = file(lm, "intraop", true);
+      lm.done();
+    }
+    if (s.inputs.evidence.empty())
+      in.fail("surface", "no evidence: give 'surface', 'landmarks' or 'node_displacements'");
+    in.done();
+  }
+  RegistrationOptions& o = s.options;
+  if (top.has("model")) {
+    JsonObject m(top.value("model"), top.path("model"));
+    o.meshSizeMm = m.number("mesh_size_mm", o.meshSizeMm);
+    if (!(o.meshSizeMm > 0)) m.fail("mesh_size_mm", "must be > 0");
+    if (m.has("labels")) {
+      o.meshLabels.clear();
+      for (int l : m.integers("labels")) {
+        if (l <= 0 || l > 65535) m.fail("labels", "label values are 1..65535");
+        o.meshLabels.push_back(static_cast<Label>(l));
+      }
+      if (o.meshLabels.empty()) m.fail("labels", "at least one label");
+    }
+    o.fixedLabel = static_cast<Label>(m.integer("fixed_label", o.fixedLabel));
+    o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
+    if (!(o.fixedInferiorMm > 0)) m.fail("fixed_inferior_mm", "must be > 0");
+    o.skullContact = m.boolean("skull_contact", o.skullContact);
+    o.toleranceMm = m.number("tolerance_mm", o.toleranceMm);
+    if (!(o.toleranceMm > 0)) m.fail("tolerance_mm", "must be > 0");
+    o.evidence.maxProjectionMm = m.number("max_projection_mm", o.evidence.maxProjectionMm);
+    if (!(o.evidence.maxProjectionMm > 0)) m.fail("max_projection_mm", "must be > 0");
+    m.done();
+  }
+  if (top.has("warp")) {
+    JsonObject w(top.value("warp"), top.path("warp"));
+    const std::string interp = w.string("interpolation", "linear");
+    if (interp == "linear") o.interpolation = Interpolation::Linear;
+    else if (interp == "bspline") o.interpolation = Interpolation::BSpline;
+    else w.fail("interpolation", "'linear' or 'bspline', not '" + interp + "'");
+    w.done();
+  }
+  if (top.has("report")) {
+    JsonObject r(top.value("report"), top.path("report"));
+    o.figures = r.boolean("figures", o.figures);
+    o.figureLabel = static_cast<Label>(r.integer("figure_label", o.figureLabel));
+    r.done();
+  }
+  top.done();
+  return s;
+}
+
+}  // namespace brainshift

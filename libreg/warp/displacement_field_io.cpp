@@ -1,0 +1,162 @@
+#include "warp/displacement_field_io.h"
+
+#include <itkCompositeTransform.h>
+#include <itkDisplacementFieldTransform.h>
+#include <itkHDF5TransformIOFactory.h>
+#include <itkImageFileReader.h>
+#include <itkImageFileWriter.h>
+#include <itkImageIOFactory.h>
+#include <itkMetaDataObject.h>
+#include <itkTransformFileReader.h>
+#include <itkTransformFileWriter.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <mutex>
+#include <string>
+
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "image/itk_bridge.h"
+#include "warp/itk_field.h"
+
+namespace brainshift {
+namespace {
+
+using FieldTransform = itk::DisplacementFieldTransform<double, 3>;
+
+void registerTransformIO() {
+  static std::once_flag once;
+  std::call_once(once, [] { itk::HDF5TransformIOFactory::RegisterOneFactory(); });
+}
+
+void checkField(const DisplacementImage& field, const std::filesystem::path& path) {
+  if (field.data.empty() || field.data.size() != field.geometry.voxelCount())
+    throw OutputError("refusing to write an empty or inconsistent displacement field to " + path.string());
+}
+
+// writeAtomically, with filesystem errors (rename onto a directory, ...) as OutputError.
+void writeFile(const std::filesystem::path& path, const std::function<void(const std::filesystem::path&)>& write) {
+  try {
+    writeAtomically(path, write);
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw OutputError("cannot write displacement field " + path.string() + ": " + e.what());
+  }
+}
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+DisplacementImage readH5(const std::filesystem::path& path) {
+  registerTransformIO();
+  auto reader = itk::TransformFileReaderTemplate<double>::New();
+  reader->SetFileName(path.string());
+  try {
+    reader->Update();
+  } catch (const itk::ExceptionObject& e) {
+    throw InputError("cannot read transform file " + path.string() + ": " + e.GetDescription());
+  }
+  const auto* list = reader->GetTransformList();
+  if (list->empty()) throw InputError(path.string() + ": the transform file holds no transform");
+  const itk::TransformBaseTemplate<double>* t = list->front().GetPointer();
+  // Slicer and ANTs may wrap the field in a composite transform (ITK's reader then lists the
+  // composite first, its parts after it); accept a composite of exactly one field.
+  if (const auto* composite = dynamic_cast<const itk::CompositeTransform<double, 3>*>(t)) {
+    if (composite->GetNumberOfTransforms() != 1)
+      throw InputError(path.string() + ": expected one displacement field, found a composite of " +
+                       std::to_string(composite->GetNumberOfTransforms()) + " transforms");
+    t = composite->GetNthTransformConstPointer(0);
+  } else if (list->size() != 1) {
+    throw InputError(path.string() + ": expected one transform, found " + std::to_string(list->size()));
+  }
+  const auto* dft = dynamic_cast<const FieldTransform*>(t);
+  if (!dft || !dft->GetDisplacementField())
+    throw InputError(path.string() + ": not a 3-D DisplacementFieldTransform (found " +
+                     std::string(t->GetNameOfClass()) + ")");
+  return detail::fromItkField<double>(dft->GetDisplacementField());
+}
+
+DisplacementImage readImage(const std::filesystem::path& path) {
+  detail::registerImageIO();
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
+  if (!io) throw InputError("cannot read displacement field (unknown format or corrupt header): " + path.string());
+  try {
+    io->SetFileName(path.string());
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    throw InputError("cannot read displacement field header of " + path.string() + ": " + e.GetDescription());
+  }
+  if (io->GetNumberOfDimensions() != 3 || io->GetNumberOfComponents() != 3)
+    throw InputError(path.string() + ": expected a 3-D image with 3 components per voxel, found " +
+                     std::to_string(io->GetNumberOfDimensions()) + "-D with " +
+                     std::to_string(io->GetNumberOfComponents()) + " components");
+  auto reader = itk::ImageFileReader<detail::ItkVectorImage<float>>::New();
+  reader->SetFileName(path.string());
+  try {
+    reader->Update();
+  } catch (const itk::ExceptionObject& e) {
+    throw InputError("cannot read displacement field data of " + path.string() + " (truncated or corrupt?): " +
+                     e.GetDescription());
+  }
+  return detail::fromItkField<float>(reader->GetOutput());
+}
+
+}  // namespace
+
+void writeDisplacementFieldH5(const DisplacementImage& field, const std::filesystem::path& path) {
+  checkField(field, path);
+  registerTransformIO();
+  auto transform = FieldTransform::New();
+  transform->SetDisplacementField(detail::toItkField<double>(field));
+  writeFile(path, [&](const std::filesystem::path& tmp) {
+    // A new writer per file: ITK's transform writers keep state between writes.
+    auto writer = itk::TransformFileWriterTemplate<double>::New();
+    writer->SetInput(transform);
+    writer->SetFileName(tmp.string());
+    try {
+      writer->Update();
+    } catch (const itk::ExceptionObject& e) {
+      throw OutputError("cannot write displacement field " + path.string() + ": " + e.GetDescription());
+    }
+  });
+}
+
+void writeDisplacementFieldNrrd(const DisplacementImage& field, const std::filesystem::path& path) {
+  checkField(field, path);
+  detail::registerImageIO();
+  const std::string ext = lowerExtension(path);
+  if (ext != ".nrrd" && ext != ".nhdr")
+    throw OutputError("displacement field " + path.string() + ": expected a .nrrd file name");
+  auto image = detail::toItkField<float>(field);
+  // Slicer reads a vector NRRD with these keys as a resampling ("from parent") grid transform.
+  auto& dict = image->GetMetaDataDictionary();
+  itk::EncapsulateMetaData<std::string>(dict, "displacement field type", "resampling");
+  itk::EncapsulateMetaData<std::string>(dict, "intent_code", "1006");
+  writeFile(path, [&](const std::filesystem::path& tmp) {
+    auto writer = itk::ImageFileWriter<detail::ItkVectorImage<float>>::New();
+    writer->SetFileName(tmp.string());
+    writer->SetInput(image);
+    writer->SetUseCompression(true);
+    try {
+      writer->Update();
+    } catch (const itk::ExceptionObject& e) {
+      throw OutputError("cannot write displacement field " + path.string() + ": " + e.GetDescription());
+    }
+  });
+}
+
+DisplacementImage readDisplacementField(const std::filesystem::path& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError("displacement field file not found: " + path.string());
+  const std::string ext = lowerExtension(path);
+  DisplacementImage field =
+      (ext == ".h5" || ext == ".hdf5" || ext == ".hdf") ? readH5(path) : readImage(path);
+  for (const auto& d : field.data)
+    if (!d.allFinite()) throw InputError(path.string() + ": displacement field contains NaN or Inf values");
+  return field;
+}
+
+}  // namespace brainshift

@@ -1,0 +1,146 @@
+// `brainshift register`: the whole job — mesh, loads from intraop evidence, solve, warp,
+// report — from a registration scene (docs/register.md) or from flags for the common case.
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "pipeline/register_job.h"
+#include "pipeline/registration_scene.h"
+
+namespace brainshift::cli {
+
+// Slicer CLI-module description of `register` (Slicer runs `<exe> --xml`, then the
+// executable with these flags; see README "Use from 3D Slicer").
+const char* registerXml() {
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<executable>
+  <category>Registration.Biomechanical</category>
+  <title>brainshift register</title>
+  <description>Biomechanical brain-shift registration: warps the preop MRI and its labels into the intraop configuration from intraoperative evidence of the brain surface (finite-deformation FE model, skull contact). Writes warped images, a displacement field transform and a centre-of-gravity report.</description>
+  <version>0.2.0</version>
+  <documentation-url>https://example.invalid/brainshift/README.md</documentation-url>
+  <license>see repository</license>
+  <contributor>brainshift developers</contributor>
+  <parameters>
+    <label>Inputs</label>
+    <description>Preop image and segmentation, and the intraop evidence.</description>
+    <image>
+      <name>preop</name><longflag>preop</longflag><label>Preop T1</label>
+      <description>Preoperative MRI.</description><channel>input</channel>
+    </image>
+    <image type="label">
+      <name>labels</name><longflag>labels</longflag><label>Preop labelmap</label>
+      <description>1 parenchyma, 2 ventricles, 3 tumour, 4 brainstem (others are not meshed).</description><channel>input</channel>
+    </image>
+    <geometry>
+      <name>intraopSurface</name><longflag>intraop-surface</longflag><label>Exposed cortex surface</label>
+      <description>Intraop surface of the exposed cortex (LPS unless the file says RAS).</description><channel>input</channel>
+    </geometry>
+    <image type="label">
+      <name>intraopLabels</name><longflag>intraop-labels</longflag><label>Intraop labelmap</label>
+      <description>Observed intraop segmentation (for the report; defines the output grid).</description><channel>input</channel>
+    </image>
+    <pointfile fileExtensions=".mrk.json,.fcsv">
+      <name>preopLandmarks</name><longflag>preop-landmarks</longflag><label>Preop landmarks</label>
+      <description>Landmarks in the preop image.</description><channel>input</channel>
+    </pointfile>
+    <pointfile fileExtensions=".mrk.json,.fcsv">
+      <name>intraopLandmarks</name><longflag>intraop-landmarks</longflag><label>Intraop landmarks</label>
+      <description>The same landmarks intraoperatively.</description><channel>input</channel>
+    </pointfile>
+  </parameters>
+  <parameters>
+    <label>Model</label>
+    <description>Registration model.</description>
+    <double>
+      <name>meshSize</name><longflag>mesh-size-mm</longflag><label>Mesh size (mm)</label>
+      <description>Tetrahedral mesh cell size.</description><default>4</default>
+    </double>
+    <double>
+      <name>tolerance</name><longflag>tolerance-mm</longflag><label>Solver tolerance (mm)</label>
+      <description>Bound on the displacement error of dynamic relaxation.</description><default>0.01</default>
+    </double>
+  </parameters>
+  <parameters>
+    <label>Outputs</label>
+    <description>Output directory.</description>
+    <directory>
+      <name>out</name><longflag>out</longflag><label>Output directory</label>
+      <description>warped_t1.nrrd, warped_labels.seg.nrrd, displacement_field.h5, report.md, ...</description><channel>output</channel>
+    </directory>
+  </parameters>
+</executable>
+)";
+}
+
+void addRegisterCommand(CLI::App& app) {
+  struct Args {
+    std::string scene, out;
+    RegistrationInputs in;
+    RegistrationOptions o;
+    std::string interpolation = "linear";
+    bool quiet = false, noFigures = false, noContact = false, xml = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* c = app.add_subcommand("register", "Brain-shift registration: mesh → loads from intraop evidence → solve → warp → report");
+  c->add_flag("--xml", a->xml, "print the Slicer CLI-module description and exit");
+  c->add_option("--scene", a->scene, "registration scene (JSON, docs/register.md); flags below override nothing")->check(CLI::ExistingFile);
+  c->add_option("--out", a->out, "output directory");
+  c->add_option("--preop", a->in.preopImage, "preop T1 image")->check(CLI::ExistingFile);
+  c->add_option("--labels", a->in.preopLabels, "preop labelmap")->check(CLI::ExistingFile);
+  c->add_option("--intraop-surface", a->in.evidence.surface, "exposed-cortex surface (.vtp/.vtk/.stl)")->check(CLI::ExistingFile);
+  c->add_option("--intraop-labels", a->in.intraopLabels, "observed intraop labelmap (report, output grid)")->check(CLI::ExistingFile);
+  c->add_option("--intraop-image", a->in.intraopImage, "intraop image (output grid, figures)")->check(CLI::ExistingFile);
+  c->add_option("--preop-landmarks", a->in.evidence.preopLandmarks, "preop landmarks (.mrk.json/.fcsv)")->check(CLI::ExistingFile);
+  c->add_option("--intraop-landmarks", a->in.evidence.intraopLandmarks, "intraop landmarks (.mrk.json/.fcsv)")->check(CLI::ExistingFile);
+  c->add_option("--node-displacements", a->in.evidence.nodeDisplacements, "`id ux uy uz` file for mesh nodes")->check(CLI::ExistingFile);
+  c->add_option("--mesh-size-mm", a->o.meshSizeMm, "mesh cell size, mm")->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--tolerance-mm", a->o.toleranceMm, "DR displacement error bound, mm")->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--interpolation", a->interpolation, "T1 resampling: linear | bspline")->check(CLI::IsMember({"linear", "bspline"}))->capture_default_str();
+  c->add_flag("--no-contact", a->noContact, "no skull contact (undriven surface nodes free)");
+  c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
+  c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c->callback([a] {
+    if (a->xml) {
+      std::cout << registerXml();
+      return;
+    }
+    if (a->out.empty()) throw CLI::RequiredError("--out");
+    RegistrationInputs in = a->in;
+    RegistrationOptions o = a->o;
+    if (!a->scene.empty()) {
+      const RegistrationScene s = readRegistrationScene(a->scene);
+      in = s.inputs;
+      o = s.options;
+    } else {
+      if (in.preopImage.empty()) throw CLI::RequiredError("--preop");
+      if (in.preopLabels.empty()) throw CLI::RequiredError("--labels");
+      if (in.evidence.empty())
+        throw CLI::ValidationError("evidence", "give --intraop-surface, --preop-landmarks/--intraop-landmarks or --node-displacements");
+      o.interpolation = a->interpolation == "bspline" ? Interpolation::BSpline : Interpolation::Linear;
+      o.skullContact = !a->noContact;
+      o.figures = !a->noFigures;
+    }
+    o.verbose = !a->quiet;
+    const RegistrationOutcome r = runRegistration(in, o, a->out);
+    if (!r.solve.converged()) throw NumericalFailure("registration solve did not converge: " + r.solve.message);
+    // The centre-of-gravity table (LPS mm), as in the report.
+    std::printf("%-12s %26s %26s %26s\n", "structure", "preop COG (LPS mm)", "predicted shift (mm)",
+                "shift error (mm)");
+    for (const auto& s : r.report.structures) {
+      std::printf("%-12s %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f", s.name.c_str(), s.preopCog.x(), s.preopCog.y(),
+                  s.preopCog.z(), s.predictedShift.x(), s.predictedShift.y(), s.predictedShift.z());
+      if (s.shiftError) std::printf(" %8.2f %8.2f %8.2f", s.shiftError->x(), s.shiftError->y(), s.shiftError->z());
+      std::printf("\n");
+    }
+    double total = 0;
+    for (const auto& t : r.report.timings) {
+      std::printf("  %-8s %7.2f s\n", t.name.c_str(), t.seconds);
+      total += t.seconds;
+    }
+    std::printf("  %-8s %7.2f s\n", "total", total);
+    for (const auto& f : r.written) std::cout << "wrote " << f.string() << "\n";
+  });
+}
+
+}  // namespace brainshift::cli

@@ -30,14 +30,18 @@ class AabbSurface final : public RigidSurface {
  public:
   explicit AabbSurface(const TriangleSurface& s) : V_(s.V), F_(s.F) {
     const Eigen::Index nf = F_.cols();
-    // Orientation: each undirected edge must be used once in each direction.
+    // Closed and consistently oriented: each undirected edge used equally often in each
+    // direction. Non-manifold edges (two parts of a mesh exterior touching along an edge,
+    // used twice each way) are accepted: their pseudo-normal sums all faces around them.
     std::map<std::pair<int, int>, int> directed;
     for (Eigen::Index f = 0; f < nf; ++f)
       for (int c = 0; c < 3; ++c) ++directed[{F_(c, f), F_((c + 1) % 3, f)}];
-    for (const auto& [e, n] : directed)
-      if (n != 1 || !directed.count({e.second, e.first}))
-        throw InputError("rigid surface is not closed, manifold and consistently oriented (edge " +
-                         std::to_string(e.first) + "-" + std::to_string(e.second) + ")");
+    for (const auto& [e, n] : directed) {
+      const auto back = directed.find({e.second, e.first});
+      if (back == directed.end() || back->second != n)
+        throw InputError("rigid surface is not closed and consistently oriented (edge " + std::to_string(e.first) +
+                         "-" + std::to_string(e.second) + ")");
+    }
     double volume = 0;  // divergence theorem; negative for inward normals
     for (Eigen::Index f = 0; f < nf; ++f)
       volume += V_.col(F_(0, f)).dot(V_.col(F_(1, f)).cross(V_.col(F_(2, f)))) / 6.0;
@@ -66,7 +70,8 @@ class AabbSurface final : public RigidSurface {
     for (Eigen::Index f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
         const int u = F_(k, f), v = F_((k + 1) % 3, f);
-        edgeN_.col(3 * f + k) = edgeSum.at({std::min(u, v), std::max(u, v)}).normalized();
+        const Eigen::Vector3d n = edgeSum.at({std::min(u, v), std::max(u, v)});
+        edgeN_.col(3 * f + k) = n.norm() > 1e-12 ? n.normalized() : Eigen::Vector3d(faceN_.col(f));  // folded edge
       }
     for (Eigen::Index v = 0; v < vertexN_.cols(); ++v) vertexN_.col(v).normalize();
     tris_.reserve(static_cast<std::size_t>(nf));

@@ -1,0 +1,194 @@
+// The registration job end to end on the preop phantom: identity evidence gives the
+// identity warp; bad evidence fails loudly and leaves nothing behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "image/image_io.h"
+#include "mesh/image_mesher.h"
+#include "phantom_writer.h"
+#include "pipeline/register_job.h"
+#include "pipeline/registration_scene.h"
+#include "report/markups_io.h"
+#include "warp/displacement_field_io.h"
+
+using namespace brainshift;
+namespace fs = std::filesystem;
+
+namespace {
+// A 2 mm phantom case, written once per test binary.
+const fs::path& phantomCase() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / "brainshift_register_job_test";
+    fs::remove_all(d);
+    PhantomOptions po;
+    po.spacing = 2.0;
+    writePhantomCase(makePhantom(po), po, d);
+    return d;
+  }();
+  return dir;
+}
+
+RegistrationInputs inputs() {
+  RegistrationInputs in;
+  in.preopImage = phantomCase() / "preop_t1.nrrd";
+  in.preopLabels = phantomCase() / "preop_labels.nrrd";
+  return in;
+}
+
+RegistrationOptions coarse() {
+  RegistrationOptions o;
+  o.meshSizeMm = 8.0;
+  return o;
+}
+
+bool onlyStagingFree(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind(".staging", 0) == 0 ||
+        e.path().filename().string().find(".partial") != std::string::npos)
+      return false;
+  return true;
+}
+}  // namespace
+
+TEST(RegisterJob, ZeroEvidenceGivesTheIdentityWarpAndEveryOutput) {
+  const fs::path out = fs::temp_directory_path() / "brainshift_register_identity";
+  fs::remove_all(out);
+  const fs::path nodes = out.string() + "_nodes.txt";
+  {
+    std::ofstream f(nodes);
+    for (int i = 0; i < 20; ++i) f << i << " 0 0 0\n";  // intraop = preop at 20 nodes
+  }
+  RegistrationInputs in = inputs();
+  in.evidence.nodeDisplacements = nodes;
+  in.intraopLabels = in.preopLabels;  // observed = preop: zero observed shift
+  const RegistrationOutcome r = runRegistration(in, coarse(), out);
+  ASSERT_TRUE(r.solve.converged()) << r.solve.message;
+
+  const DisplacementImage field = readDisplacementField(out / "displacement_field.h5");
+  double maxD = 0;
+  for (const auto& d : field.data) maxD = std::max(maxD, static_cast<double>(d.norm()));
+  EXPECT_LT(maxD, 1e-6);
+  const ScalarImage preop = readScalarImage(in.preopImage), warped = readScalarImage(out / "warped_t1.nrrd");
+  ASSERT_EQ(warped.data.size(), preop.data.size());
+  double maxDiff = 0;
+  for (std::size_t k = 0; k < preop.data.size(); ++k)
+    maxDiff = std::max(maxDiff, static_cast<double>(std::abs(warped.data[k] - preop.data[k])));
+  EXPECT_LT(maxDiff, 1e-3);
+  const LabelImage labels = readLabelImage(in.preopLabels), warpedLabels = readLabelImage(out / "warped_labels.nrrd");
+  EXPECT_EQ(warpedLabels.data, labels.data);
+  for (const auto& s : r.report.structures) {
+    EXPECT_LT(s.predictedShift.norm(), 1e-6) << s.name;
+    ASSERT_TRUE(s.dice.has_value());
+    EXPECT_DOUBLE_EQ(*s.dice, 1.0) << s.name;
+  }
+  for (const char* f : {"warped_t1.nrrd", "warped_labels.seg.nrrd", "displacement_field.nrrd", "mesh_preop.vtu",
+                        "mesh_intraop.vtu", "report.json", "report.md", "solve.json", "cog_preop.mrk.json",
+                        "cog_predicted.mrk.json", "figure_axial.png", "figure_coronal.png", "figure_displacement.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_EQ(readPointList(out / "cog_predicted.mrk.json").points.size(), r.report.structures.size());
+  EXPECT_TRUE(onlyStagingFree(out));
+}
+
+TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
+  // Every node moved by t = a whole number of voxels: u = t, the warp is an exact shift,
+  // so the interior structures' centres of gravity move by exactly t.
+  const fs::path out = fs::temp_directory_path() / "brainshift_register_translation";
+  fs::remove_all(out);
+  RegistrationOptions o = coarse();
+  o.skullContact = false;
+  o.figures = false;
+  const Eigen::Vector3d t(2.0, -4.0, 6.0);  // voxels are 2 mm
+  ImageMeshOptions mo;  // the registration's own meshing, which is deterministic
+  mo.sizeMm = o.meshSizeMm;
+  mo.labels = o.meshLabels;
+  const int nodeCount = meshLabelImage(readLabelImage(inputs().preopLabels), mo).nodeCount();
+  const fs::path nodes = out.string() + "_nodes.txt";
+  {
+    std::ofstream f(nodes);
+    for (int i = 0; i < nodeCount; ++i) f << i << " " << t.x() << " " << t.y() << " " << t.z() << "\n";
+  }
+  RegistrationInputs in = inputs();
+  in.evidence.nodeDisplacements = nodes;
+  const RegistrationOutcome r = runRegistration(in, o, out);
+  ASSERT_TRUE(r.solve.converged()) << r.solve.message;
+  for (const auto& s : r.report.structures)
+    if (s.name == "tumour" || s.name == "ventricles") {
+      EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
+    }
+  // The node file must fit the mesh: one id too many is an input error naming the file.
+  std::ofstream(nodes, std::ios::app) << nodeCount << " 0 0 0\n";
+  const fs::path out2 = out.string() + "_bad";
+  try {
+    runRegistration(in, o, out2);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(nodes.filename().string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out2 / "solve.json"));
+}
+
+TEST(RegisterJob, SurfaceAwayFromTheBrainIsAnInputErrorNamingItAndWritesNothing) {
+  const fs::path out = fs::temp_directory_path() / "brainshift_register_far_surface";
+  fs::remove_all(out);
+  const fs::path surf = out.string() + "_far.vtk";
+  {
+    std::ofstream f(surf);  // one triangle 500 mm away
+    f << "# vtk DataFile Version 3.0\nSPACE=LPS\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n"
+         "500 500 500 510 500 500 500 510 500\nPOLYGONS 1 4\n3 0 1 2\n";
+  }
+  RegistrationInputs in = inputs();
+  in.evidence.surface = surf;
+  try {
+    runRegistration(in, coarse(), out);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(surf.filename().string()), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
+}
+
+TEST(RegisterJob, LandmarkOutsideTheBrainIsAnInputErrorNamingIt) {
+  const fs::path out = fs::temp_directory_path() / "brainshift_register_far_landmark";
+  fs::remove_all(out);
+  PointList pre{"pre", {{"L1", Eigen::Vector3d(0, -17, 200), ""}}}, intra{"intra", {{"L1", Eigen::Vector3d(0, -17, 198), ""}}};
+  const fs::path a = out.string() + "_pre.mrk.json", b = out.string() + "_intra.mrk.json";
+  writeMarkupsJson(pre, a);
+  writeMarkupsJson(intra, b);
+  RegistrationInputs in = inputs();
+  in.evidence.preopLandmarks = a;
+  in.evidence.intraopLandmarks = b;
+  try {
+    runRegistration(in, coarse(), out);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the brain"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(a.filename().string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(RegistrationScene, UnknownKeysAndMissingFilesAreNamed) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_registration_scene";
+  fs::create_directories(dir);
+  auto expectError = [&](const std::string& text, const std::string& needle) {
+    std::ofstream(dir / "s.json") << text;
+    try {
+      readRegistrationScene(dir / "s.json");
+      FAIL() << "expected InputError for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  const std::string preop = "\"preop\": {\"image\": \"" + (phantomCase() / "preop_t1.nrrd").string() +
+                            "\", \"labels\": \"" + (phantomCase() / "preop_labels.nrrd").string() + "\"}";
+  expectError("{" + preop + ", \"intraop\": {\"surface\": \"missing.vtp\"}}", "intraop.surface");
+  expectError("{" + preop + ", \"intraop\": {}}", "no evidence");
+  expectError("{" + preop + ", \"intraop\": {\"node_displacements\": \"" + (phantomCase() / "case.json").string() +
+                  "\"}, \"model\": {\"mesh_size\": 4}}",
+              "model.mesh_size");
+  expectError("{" + preop + ", \"intraop\": {\"node_displacements\": \"" + (phantomCase() / "case.json").string() +
+                  "\"}, \"model\": {\"tolerance_mm\": -1}}",
+              "model.tolerance_mm");
+}

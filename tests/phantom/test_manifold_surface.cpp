@@ -1,6 +1,6 @@
 // splitNonManifold: two tets touching along one edge give an exterior surface with a
-// non-manifold edge, which makeRigidSurface refuses; after the split it is accepted and
-// the geometry (and hence every closest-point query) is unchanged.
+// non-manifold edge; after the split every edge has two faces, the geometry is unchanged,
+// and inside/outside signs of the contact surface are right next to the former edge.
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -31,7 +31,6 @@ TEST(SplitNonManifold, TwoTetsOnOneEdgeBecomeAcceptedWithoutMovingGeometry) {
   const TriangleSurface s = exteriorSurface(m);
   ASSERT_EQ(s.F.cols(), 8);
   EXPECT_GT(countNonManifoldEdges(s), 0);
-  EXPECT_THROW(makeRigidSurface(s), InputError);
 
   int edges = 0, vertices = 0;
   const TriangleSurface t = splitNonManifold(s, &edges, &vertices);
@@ -46,9 +45,12 @@ TEST(SplitNonManifold, TwoTetsOnOneEdgeBecomeAcceptedWithoutMovingGeometry) {
   const SurfaceQuery inA = surface->query(Eigen::Vector3d(0.6, 0.0, 0.5));
   const SurfaceQuery inB = surface->query(Eigen::Vector3d(-0.6, 0.0, 0.5));
   const SurfaceQuery between = surface->query(Eigen::Vector3d(0.0, 0.5, 0.5));
+  const SurfaceQuery nearEdge = surface->query(Eigen::Vector3d(0.0, 0.05, 0.5));  // 0.05 from the split edge, in the gap
   EXPECT_LT(inA.signedDistance, 0);
   EXPECT_LT(inB.signedDistance, 0);
   EXPECT_GT(between.signedDistance, 0);
+  EXPECT_GT(nearEdge.signedDistance, 0);
+  EXPECT_LT(nearEdge.signedDistance, 0.05 + 1e-12);  // the edge is 0.05 away: nothing is farther
 }
 
 TEST(SplitNonManifold, ManifoldSurfaceIsUnchanged) {

@@ -3,3 +3,5 @@ brainshift_test(test_pipeline LABELS unit SOURCES test_scene.cpp test_result_fie
 brainshift_test(test_pipeline_slow LABELS slow SOURCES test_craniotomy_solvers.cpp LIBS reg_pipeline reg_phantom_io)
 # The registration job on the 2 mm phantom with an 8 mm mesh (a few seconds per case).
 brainshift_test(test_register_job LABELS physics SOURCES test_register_job.cpp LIBS reg_pipeline reg_phantom_io)
+# Accuracy against the default synthetic case's truth (generating the case takes minutes).
+brainshift_test(test_register_synthetic LABELS slow SOURCES test_register_synthetic.cpp LIBS reg_pipeline reg_intraop reg_phantom_io)

@@ -1,0 +1,97 @@
+// Registration accuracy on the default synthetic case (DESIGN.md §6 accuracy anchors):
+// the intraop half is made by a richer truth model (finer mesh, Ogden, skull contact,
+// small rigid motion); registration sees only the exposed cortex and is compared with the
+// truth it never read.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "image/image_io.h"
+#include "intraop_case.h"
+#include "intraop_presets.h"
+#include "intraop_writer.h"
+#include "mesh/mesh_io.h"
+#include "phantom_writer.h"
+#include "pipeline/register_job.h"
+#include "warp/displacement_field_io.h"
+
+using namespace brainshift;
+namespace fs = std::filesystem;
+
+namespace {
+// Volume-weighted centroid of the tets of `label` (exact COG of the FE map's image).
+Eigen::Vector3d meshCog(const TetMesh& m, int label) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double v = 0;
+  for (int t = 0; t < m.tetCount(); ++t) {
+    if (m.labels[t] != label) continue;
+    const double vt = tetVolume(m, t);
+    Eigen::Vector3d ct = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 4; ++a) ct += m.X.col(m.tets(a, t)) / 4;
+    c += vt * ct;
+    v += vt;
+  }
+  return c / v;
+}
+}  // namespace
+
+TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTruth) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_register_synthetic";
+  fs::remove_all(dir);
+  const PhantomOptions po;
+  const PhantomCase preop = makePhantom(po);
+  writePhantomCase(preop, po, dir / "case");
+  const IntraopCase intraop = makeIntraopCase(po, preop, intraopPreset("default").intraop);
+  ASSERT_EQ(intraop.truth.solve.status, SolveStatus::Converged) << intraop.truth.solve.message;
+  writeIntraopCase(intraop, dir / "case");
+
+  RegistrationInputs in;
+  in.preopImage = dir / "case/preop_t1.nrrd";
+  in.preopLabels = dir / "case/preop_labels.nrrd";
+  in.evidence.surface = dir / "case/exposed_cortex.vtp";
+  in.intraopLabels = dir / "case/intraop_labels.nrrd";
+  in.intraopImage = dir / "case/intraop_t1.nrrd";
+  RegistrationOptions o;
+  o.figures = false;
+  const RegistrationOutcome r = runRegistration(in, o, dir / "register");
+  ASSERT_TRUE(r.solve.converged()) << r.solve.message;
+
+  // Centre-of-gravity shifts from the meshes (volume-weighted tet centroids: free of the
+  // intraop field-of-view crop and of voxelisation), against the truth mesh's.
+  const TetMesh before = readMeshVtu(dir / "register/mesh_preop.vtu");
+  const TetMesh after = readMeshVtu(dir / "register/mesh_intraop.vtu");
+  std::printf("  structure    predicted shift (LPS mm)      true shift          error\n");
+  for (const StructureCog& truth : intraop.cogs) {
+    if (truth.label != kTumour && truth.label != kVentricles) continue;
+    const Eigen::Vector3d predicted = meshCog(after, truth.label) - meshCog(before, truth.label);
+    const Eigen::Vector3d trueShift = truth.intraopMesh - truth.preopMesh;
+    const Eigen::Vector3d e = predicted - trueShift;
+    std::printf("  %-10s %6.2f %6.2f %6.2f   %6.2f %6.2f %6.2f   %6.2f %6.2f %6.2f\n", labelName(truth.label).c_str(),
+                predicted.x(), predicted.y(), predicted.z(), trueShift.x(), trueShift.y(), trueShift.z(), e.x(), e.y(),
+                e.z());
+    EXPECT_LT(e.cwiseAbs().maxCoeff(), 0.5) << labelName(truth.label);
+  }
+  // Ventricles' 95 % Hausdorff distance of warped preop vs intraop labels.
+  for (const auto& s : r.report.structures)
+    if (s.label == kVentricles) {
+      ASSERT_TRUE(s.hausdorff95Mm.has_value());
+      std::printf("  ventricles HD95 %.2f mm, Dice %.3f\n", *s.hausdorff95Mm, s.dice.value_or(-1));
+      EXPECT_LE(*s.hausdorff95Mm, 1.5);
+    }
+  // Mean displacement error inside the (intraop) brain, reported.
+  const DisplacementImage est = readDisplacementField(dir / "register/displacement_field.nrrd");
+  ASSERT_EQ(est.data.size(), intraop.field.data.size());
+  double sum = 0, sumTrue = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < est.data.size(); ++k) {
+    const Label l = intraop.labels.data[k];
+    if (l < kParenchyma || l > kBrainstem) continue;
+    sum += (est.data[k] - intraop.field.data[k]).norm();
+    sumTrue += intraop.field.data[k].norm();
+    ++n;
+  }
+  std::printf("  mean displacement error inside the brain %.3f mm (mean true displacement %.3f mm, %zu voxels)\n",
+              sum / n, sumTrue / n, n);
+  EXPECT_LT(sum / n, sumTrue / n);  // better than no registration at all
+}

@@ -25,8 +25,6 @@ void validateIntraopOptions(const IntraopOptions& o) {
   const TruthModelOptions& m = o.model;
   require(finite(m.meshSizeMm) && m.meshSizeMm >= 1 && m.meshSizeMm <= 10, "model.meshSizeMm",
           "must be in [1, 10] mm, got " + std::to_string(m.meshSizeMm));
-  require(finite(m.ventricleMeshSizeMm) && (m.ventricleMeshSizeMm == 0 || (m.ventricleMeshSizeMm >= 1 && m.ventricleMeshSizeMm <= 10)),
-          "model.ventricleMeshSizeMm", "must be 0 or in [1, 10] mm, got " + std::to_string(m.ventricleMeshSizeMm));
   for (auto [v, n] : {std::pair{m.parenchymaE, "model.parenchymaE"}, {m.tumourE, "model.tumourE"},
                       {m.ventricleE, "model.ventricleE"}})
     require(finite(v) && v > 0, n, "must be > 0 Pa, got " + std::to_string(v));

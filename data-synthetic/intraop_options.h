@@ -35,7 +35,6 @@ struct RigidMotion {
 /// The truth model: finer than registration's (~4 mm, bi-modular), Ogden per label, skull contact.
 struct TruthModelOptions {
   double meshSizeMm = 3.0;          ///< CGAL cell size of the brain mesh (labels 1–4), mm
-  double ventricleMeshSizeMm = 2.0; ///< finer cells in the ventricles (thin, soft, and they lose volume), mm; 0 = meshSizeMm
   double parenchymaE = 1200.0;      ///< Ogden small-strain Young's modulus of parenchyma and brainstem, Pa
   double tumourE = 3600.0;          ///< tumour: 3× stiffer than parenchyma, Pa
   double ventricleE = 150.0;        ///< ventricles: soft, Pa

@@ -51,7 +51,6 @@ TruthSolution solveTruth(const LabelImage& preopLabels, const IntraopOptions& o)
   ImageMeshOptions mesher;
   mesher.sizeMm = mo.meshSizeMm;
   mesher.labels = {kParenchyma, kVentricles, kTumour, kBrainstem};
-  if (mo.ventricleMeshSizeMm > 0) mesher.labelSizeMm[kVentricles] = std::min(mo.ventricleMeshSizeMm, mo.meshSizeMm);
   s.mesh = meshLabelImage(preopLabels, mesher);
   s.meshSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const TetMesh& mesh = s.mesh;

@@ -61,7 +61,7 @@ nlohmann::json solveJson(const IntraopCase& c) {
   double maxU = 0, maxCortex = 0;
   for (Eigen::Index v = 0; v < t.mesh.X.cols(); ++v) maxU = std::max(maxU, t.u.col(v).norm());
   for (int v : t.cortexNodes) maxCortex = std::max(maxCortex, t.u.col(v).norm());
-  return {{"model", {{"mesh_size_mm", m.meshSizeMm}, {"ventricle_mesh_size_mm", m.ventricleMeshSizeMm}, {"element", "averaged-nodal-pressure linear tet"},
+  return {{"model", {{"mesh_size_mm", m.meshSizeMm}, {"element", "averaged-nodal-pressure linear tet"},
                      {"material", "Ogden"}, {"alpha", m.alpha},
                      {"E_Pa", {{"parenchyma", m.parenchymaE}, {"brainstem", m.parenchymaE}, {"tumour", m.tumourE},
                                {"ventricles", m.ventricleE}}},

@@ -1,6 +1,7 @@
 #include "pipeline/intraop_evidence.h"
 
 #include <Eigen/LU>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -13,6 +14,12 @@
 namespace brainshift {
 
 namespace {
+std::string mm(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
 std::vector<int> exteriorNodes(const TetMesh& mesh) {
   std::set<int> s;
   for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f)
@@ -66,10 +73,10 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
     }
     if (out.surfaceNodes == 0)
       throw InputError(ev.surface.string() + ": the intraop surface does not touch the brain: no exterior node of the "
-                       "preop mesh projects inside it within " + std::to_string(opt.maxProjectionMm) + " mm");
+                       "preop mesh projects onto it within " + mm(opt.maxProjectionMm) + " mm");
     out.summary.push_back("surface " + ev.surface.filename().string() + ": " + std::to_string(out.surfaceNodes) +
                           " exterior nodes moved onto it (" +
-                          (alongNormal ? "along its mean normal" : "closest point") + ", max " + std::to_string(maxShift) + " mm)");
+                          (alongNormal ? "along its mean normal" : "closest point") + ", max " + mm(maxShift) + " mm)");
   }
 
   if (!ev.preopLandmarks.empty() || !ev.intraopLandmarks.empty()) {

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <map>
 #include <set>
 
 #include "core/atomic_write.h"
@@ -209,6 +211,17 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   std::vector<StructureSpec> specs;
   for (const auto& s : segments) specs.push_back({s.value, s.name});
   rep.structures = structureReports(labels, warpedLabels, haveIntraopLabels ? &intraopLabels : nullptr, specs);
+  {
+    // A structure partly outside the output grid has the COG of its visible part only.
+    std::map<Label, double> visible;
+    for (Label l : warpedLabels.data) visible[l] += grid.voxelVolume();
+    for (const auto& st : rep.structures) {
+      const double fraction = st.preopVolumeMm3 > 0 ? visible[st.label] / st.preopVolumeMm3 : 1.0;
+      if (fraction < 0.98)
+        rep.notes.push_back(st.name + ": only " + std::to_string(static_cast<int>(std::lround(100 * fraction))) +
+                            " % of it lies in the output field of view; its centres of gravity are those of that part");
+    }
+  }
   if (!in.evidence.preopLandmarks.empty())
     rep.landmarks = landmarkErrors(readPointList(in.evidence.preopLandmarks),
                                    readPointList(in.evidence.intraopLandmarks), field,
@@ -219,13 +232,17 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   rep.minJacobian = outcome.solve.minJ;
   for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
   rep.drivenNodes = loads.ids.size();
-  rep.modelled = std::to_string(mesh.tetCount()) + " averaged-pressure tets (" + std::to_string(opt.meshSizeMm) +
-                 " mm) of labels";
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  rep.modelled = std::to_string(mesh.tetCount()) + " averaged-pressure tets (" + num(opt.meshSizeMm) + " mm) of labels";
   for (int l : meshLabelSet) rep.modelled += " " + std::to_string(l);
   rep.modelled += ", bi-modular (E 1800 Pa compression / 900 Pa extension), " +
                   std::string(opt.skullContact ? "frictionless skull contact, " : "") +
                   "inferior end of label " + std::to_string(opt.fixedLabel) + " fixed; dynamic relaxation to " +
-                  std::to_string(opt.toleranceMm) + " mm (" + std::to_string(outcome.solve.iterations) + " steps)";
+                  num(opt.toleranceMm) + " mm (" + std::to_string(outcome.solve.iterations) + " steps)";
 
   if (opt.figures) {
     Eigen::Vector3d centre = grid.indexToPhysical(Eigen::Vector3d(grid.size[0], grid.size[1], grid.size[2]) / 2);

@@ -44,6 +44,7 @@ struct RegistrationReport {
   std::string evidence;                       ///< intraop evidence used, e.g. "exposed-surface model cortex.vtp"
   std::size_t drivenNodes = 0;                ///< mesh nodes the evidence drove
   std::string modelled;                       ///< what the model included (materials, contact, loads)
+  std::vector<std::string> notes;             ///< caveats for the reader (e.g. a structure cut by the field of view)
   std::vector<StageTime> timings;             ///< wall time of every stage, in order
   std::vector<std::string> figures;           ///< figure files (relative to the report) to show
 };

@@ -134,6 +134,7 @@ void writeReportJson(const RegistrationReport& report, const std::filesystem::pa
   j["units"] = {{"length", "mm"}, {"time", "s"}};
   j["evidence"] = {{"description", report.evidence}, {"driven_nodes", report.drivenNodes}};
   j["modelled"] = report.modelled;
+  j["notes"] = report.notes;
   j["displacement"] = {{"max_mm", report.maxDisplacementMm},
                        {"mean_mm", report.meanDisplacementMm},
                        {"min_jacobian", report.minJacobian}};
@@ -184,6 +185,7 @@ void writeReportMarkdown(const RegistrationReport& report, const std::filesystem
   md << "- Evidence: " << (report.evidence.empty() ? "(none stated)" : report.evidence) << ", driving "
      << report.drivenNodes << " mesh nodes\n";
   md << "- Modelled: " << (report.modelled.empty() ? "(not stated)" : report.modelled) << "\n";
+  for (const auto& n : report.notes) md << "- Note: " << n << "\n";
   md << "- Displacement: max " << fixed(report.maxDisplacementMm) << " mm, mean "
      << fixed(report.meanDisplacementMm) << " mm; min J " << fixed(report.minJacobian, 3) << "\n\n";
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "image/image_io.h"
@@ -18,10 +19,10 @@ using namespace brainshift;
 namespace fs = std::filesystem;
 
 namespace {
-// A 2 mm phantom case, written once per test binary.
+// A 2 mm phantom case, written once per process (CTest runs the tests as parallel processes).
 const fs::path& phantomCase() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "brainshift_register_job_test";
+    const fs::path d = fs::temp_directory_path() / ("brainshift_register_job_test_" + std::to_string(::getpid()));
     fs::remove_all(d);
     PhantomOptions po;
     po.spacing = 2.0;

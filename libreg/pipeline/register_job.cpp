@@ -72,6 +72,19 @@ void writeJson(const nlohmann::json& j, const fs::path& path) {
   });
 }
 
+// Material with its moduli, for the report.
+std::string describe(const Material& m) {
+  char b[128];
+  if (const auto* bm = std::get_if<Bimodular>(&m))
+    std::snprintf(b, sizeof b, "bi-modular, mu %.0f/%.0f Pa (compression/extension)", bm->muCompression,
+                  bm->muExtension);
+  else if (const auto* nh = std::get_if<NeoHookean>(&m))
+    std::snprintf(b, sizeof b, "neo-Hookean, mu %.1f Pa, kappa %.1f Pa", nh->mu, nh->kappa);
+  else
+    std::snprintf(b, sizeof b, "%s", materialName(m).c_str());
+  return b;
+}
+
 nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
                          int nodes, int tets) {
   nlohmann::json phases = nlohmann::json::object();
@@ -132,8 +145,9 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   for (const auto& s : loads.summary) say(s);
   const std::set<int> driven(loads.ids.begin(), loads.ids.end());
   BoundaryConditions bc;
-  for (int n : inferiorEndNodes(mesh, opt.fixedLabel, opt.fixedInferiorMm))
-    if (!driven.count(n)) bc.fixedNodes.push_back(n);
+  if (opt.fixedInferiorMm > 0)
+    for (int n : inferiorEndNodes(mesh, opt.fixedLabel, opt.fixedInferiorMm))
+      if (!driven.count(n)) bc.fixedNodes.push_back(n);
   for (std::size_t k = 0; k < loads.ids.size(); ++k)
     bc.prescribed.push_back({loads.ids[k], loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
   std::vector<std::string> conditions = loads.summary;
@@ -153,7 +167,10 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   }
   std::vector<RegionMaterial> regions;
   std::set<int> meshLabelSet(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
-  for (int l : meshLabelSet) regions.push_back({l, Bimodular{}, 1.0e-3});
+  for (int l : meshLabelSet) {
+    const auto it = opt.materials.find(static_cast<Label>(l));
+    regions.push_back({l, it != opt.materials.end() ? it->second : Material(Bimodular{}), 1.0e-3});
+  }
   FeModelOptions fo;
   fo.formulation = TetFormulation::NodalAveragedPressure;
   const FeModel model(mesh, regions, fo);
@@ -239,7 +256,10 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   };
   rep.modelled = std::to_string(mesh.tetCount()) + " averaged-pressure tets (" + num(opt.meshSizeMm) + " mm) of labels";
   for (int l : meshLabelSet) rep.modelled += " " + std::to_string(l);
-  rep.modelled += ", bi-modular (E 1800 Pa compression / 900 Pa extension), " +
+  rep.modelled += ", bi-modular (E 1800 Pa compression / 900 Pa extension";
+  for (const auto& [l, m] : opt.materials)
+    if (meshLabelSet.count(l)) rep.modelled += "; label " + std::to_string(l) + ": " + describe(m);
+  rep.modelled += "), " +
                   std::string(opt.skullContact ? "frictionless skull contact, " : "") +
                   "inferior end of label " + std::to_string(opt.fixedLabel) + " fixed; dynamic relaxation to " +
                   num(opt.toleranceMm) + " mm (" + std::to_string(outcome.solve.iterations) + " steps)";
@@ -260,9 +280,11 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
       contours.push_back({&warpedLabels, l, {60, 255, 60}});     // predicted: green
       if (haveIntraopLabels) contours.push_back({&intraopLabels, l, {80, 160, 255}});  // intraop: blue
     }
-    writeSectionFigure(*background, contours, centre, SectionPlane::Axial, staging.file("figure_axial.png"));
-    writeSectionFigure(*background, contours, centre, SectionPlane::Coronal, staging.file("figure_coronal.png"));
-    writeDisplacementFigure(field, contours, centre, SectionPlane::Coronal, staging.file("figure_displacement.png"));
+    SectionOptions so;
+    so.pixelMm = 0.5;  // 321 px across the 160 mm view
+    writeSectionFigure(*background, contours, centre, SectionPlane::Axial, staging.file("figure_axial.png"), so);
+    writeSectionFigure(*background, contours, centre, SectionPlane::Coronal, staging.file("figure_coronal.png"), so);
+    writeDisplacementFigure(field, contours, centre, SectionPlane::Coronal, staging.file("figure_displacement.png"), so);
     rep.figures = {"figure_axial.png", "figure_coronal.png", "figure_displacement.png"};
   }
   stage("report", t);

@@ -9,6 +9,9 @@
 
 #include "core/image_grid.h"
 #include "fem/solve_report.h"
+#include "materials/bimodular.h"
+#include "materials/material.h"
+#include "materials/neo_hookean.h"
 #include "pipeline/intraop_evidence.h"
 #include "report/registration_report.h"
 #include "warp/resample.h"
@@ -29,8 +32,12 @@ struct RegistrationOptions {
   double meshSizeMm = 4.0;                 ///< CGAL cell size, mm
   std::vector<Label> meshLabels{1, 2, 3, 4};  ///< labels meshed (the brain); others are outside
   std::map<Label, std::string> names{{1, "parenchyma"}, {2, "ventricles"}, {3, "tumour"}, {4, "brainstem"}};  ///< structure names
+  /// Material per label; labels not listed are bi-modular (E 1800/900 Pa, ν 0.49). Defaults
+  /// (DESIGN.md §6 literature values): tumour 3× stiffer, ventricles soft and compressible.
+  std::map<Label, Material> materials{{2, NeoHookean::fromYoungPoisson(100.0, 0.1)},
+                                      {3, Bimodular::fromYoungPoisson(3 * 1800.0, 3 * 900.0, 0.49)}};
   Label fixedLabel = 4;                    ///< label whose inferior end is fixed (brainstem); absent: the mesh's inferior end
-  double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm
+  double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm; 0: none (the evidence and the skull alone hold the brain)
   bool skullContact = true;                ///< undriven exterior nodes slide frictionlessly inside the preop brain outline
   double toleranceMm = 0.01;               ///< dynamic-relaxation displacement error bound, mm
   EvidenceOptions evidence;                ///< surface projection limits

@@ -68,7 +68,7 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     }
     o.fixedLabel = static_cast<Label>(m.integer("fixed_label", o.fixedLabel));
     o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
-    if (!(o.fixedInferiorMm > 0)) m.fail("fixed_inferior_mm", "must be > 0");
+    if (!(o.fixedInferiorMm >= 0)) m.fail("fixed_inferior_mm", "must be ≥ 0 (0: nothing fixed)");
     o.skullContact = m.boolean("skull_contact", o.skullContact);
     o.toleranceMm = m.number("tolerance_mm", o.toleranceMm);
     if (!(o.toleranceMm > 0)) m.fail("tolerance_mm", "must be > 0");

@@ -1,6 +1,8 @@
 #include "pipeline/intraop_evidence.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -62,11 +64,29 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
     Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(nodes.size()));
     for (std::size_t k = 0; k < nodes.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = mesh.X.col(nodes[k]);
     const bool alongNormal = opt.projection == SurfaceProjectionMode::MeanNormal;
+    const Eigen::Vector3d nBar = meanNormal(s);
     const std::vector<SurfaceProjection> proj =
-        alongNormal ? projectAlongDirection(P, s, meanNormal(s)) : projectOntoSurface(P, s);
+        alongNormal ? projectAlongDirection(P, s, nBar) : projectOntoSurface(P, s);
+    // Outward normals of the exterior nodes (area-weighted facet normals).
+    std::map<int, Eigen::Vector3d> normal;
+    for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f) {
+      if (mesh.facetLabels(1, f) != 0) continue;
+      const Eigen::Vector3d a = mesh.X.col(mesh.facets(0, f)), b = mesh.X.col(mesh.facets(1, f)),
+                            c = mesh.X.col(mesh.facets(2, f));
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      for (int k = 0; k < 3; ++k) normal.try_emplace(mesh.facets(k, f), Eigen::Vector3d::Zero()).first->second += n;
+    }
+    const double cosMax = std::cos(opt.maxGrazingDeg * M_PI / 180);
     double maxShift = 0;
+    int grazing = 0;
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       if (proj[k].onBoundary || proj[k].distance > opt.maxProjectionMm) continue;
+      // A line along n̄ that grazes the brain surface (steep sides of the exposure) meets
+      // the intraop surface far from the node's true image: leave such nodes to contact.
+      if (alongNormal && std::abs(normal[nodes[k]].normalized().dot(nBar)) < cosMax) {
+        ++grazing;
+        continue;
+      }
       driven[nodes[k]] = proj[k].closest - mesh.X.col(nodes[k]);
       maxShift = std::max(maxShift, proj[k].distance);
       ++out.surfaceNodes;
@@ -76,7 +96,8 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
                        "preop mesh projects onto it within " + mm(opt.maxProjectionMm) + " mm");
     out.summary.push_back("surface " + ev.surface.filename().string() + ": " + std::to_string(out.surfaceNodes) +
                           " exterior nodes moved onto it (" +
-                          (alongNormal ? "along its mean normal" : "closest point") + ", max " + mm(maxShift) + " mm)");
+                          (alongNormal ? "along its mean normal" : "closest point") + ", max " + mm(maxShift) + " mm" +
+                          (grazing ? ", " + std::to_string(grazing) + " grazing nodes left to contact" : "") + ")");
   }
 
   if (!ev.preopLandmarks.empty() || !ev.intraopLandmarks.empty()) {

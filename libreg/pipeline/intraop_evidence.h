@@ -30,6 +30,7 @@ enum class SurfaceProjectionMode {
 struct EvidenceOptions {
   SurfaceProjectionMode projection = SurfaceProjectionMode::MeanNormal;  ///< node-to-surface correspondence
   double maxProjectionMm = 25.0;  ///< exterior nodes farther than this from the surface are not driven, mm
+  double maxGrazingDeg = 60.0;    ///< MeanNormal: nodes whose outward normal is further than this from ±n̄ are not driven, degrees
 };
 
 /// Prescribed displacements from the evidence, one per driven node.
@@ -46,7 +47,8 @@ struct EvidenceLoads {
 /// - surface: exterior nodes (facets with outside label 0) whose line along the surface's
 ///   area-weighted mean normal n̄ meets the surface within maxProjectionMm move to that
 ///   intersection (MeanNormal); nodes whose line misses it lie outside the craniotomy and
-///   are not driven. n̄ is the direction the exposed cortex sank as a whole; moving along it
+///   are not driven, nor are nodes whose outward normal is more than maxGrazingDeg from ±n̄
+///   (the line grazes the surface there). n̄ is the direction the exposed cortex sank as a whole; moving along it
 ///   keeps neighbouring nodes from crossing over the gyri, which closest-point projection
 ///   does once the shift exceeds the sulcal depth (ClosestPoint: to the closest point, when
 ///   that point is not on the surface's rim).

@@ -12,11 +12,9 @@ namespace brainshift::detail {
 /// Registers the NRRD, NIfTI and MetaImage IO factories once.
 void registerImageIO();
 
-template <class T>
-typename itk::Image<T, 3>::Pointer toItk(const Image<T>& img) {
-  using ItkImage = itk::Image<T, 3>;
-  auto out = ItkImage::New();
-  const auto& g = img.geometry;
+/// Copies `g` onto an ITK image (regions, spacing, origin, direction); does not allocate.
+template <class ItkImage>
+void setItkGeometry(ItkImage* out, const ImageGeometry& g) {
   typename ItkImage::RegionType region;
   typename ItkImage::SpacingType spacing;
   typename ItkImage::PointType origin;
@@ -31,6 +29,26 @@ typename itk::Image<T, 3>::Pointer toItk(const Image<T>& img) {
   out->SetSpacing(spacing);
   out->SetOrigin(origin);
   out->SetDirection(dir);
+}
+
+/// Geometry of an ITK image (its largest possible region).
+template <class ItkImage>
+ImageGeometry itkGeometry(const ItkImage* in) {
+  ImageGeometry g;
+  const auto size = in->GetLargestPossibleRegion().GetSize();
+  for (int a = 0; a < 3; ++a) {
+    g.size[a] = static_cast<int>(size[a]);
+    g.spacing[a] = in->GetSpacing()[a];
+    g.origin[a] = in->GetOrigin()[a];
+    for (int b = 0; b < 3; ++b) g.direction(a, b) = in->GetDirection()(a, b);
+  }
+  return g;
+}
+
+template <class T>
+typename itk::Image<T, 3>::Pointer toItk(const Image<T>& img) {
+  auto out = itk::Image<T, 3>::New();
+  setItkGeometry(out.GetPointer(), img.geometry);
   out->Allocate();
   std::copy(img.data.begin(), img.data.end(), out->GetBufferPointer());
   return out;
@@ -39,15 +57,8 @@ typename itk::Image<T, 3>::Pointer toItk(const Image<T>& img) {
 template <class T>
 Image<T> fromItk(const itk::Image<T, 3>* in) {
   Image<T> img;
-  auto& g = img.geometry;
-  const auto size = in->GetLargestPossibleRegion().GetSize();
-  for (int a = 0; a < 3; ++a) {
-    g.size[a] = static_cast<int>(size[a]);
-    g.spacing[a] = in->GetSpacing()[a];
-    g.origin[a] = in->GetOrigin()[a];
-    for (int b = 0; b < 3; ++b) g.direction(a, b) = in->GetDirection()(a, b);
-  }
-  img.data.assign(in->GetBufferPointer(), in->GetBufferPointer() + g.voxelCount());
+  img.geometry = itkGeometry(in);
+  img.data.assign(in->GetBufferPointer(), in->GetBufferPointer() + img.geometry.voxelCount());
   return img;
 }
 

@@ -4,11 +4,6 @@
 // feature that holds the closest point c).
 #include "mesh/rigid_surface_aabb.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -17,14 +12,14 @@
 #include <vector>
 
 #include "core/error.h"
+#include "mesh/aabb_triangles.h"
 
 namespace brainshift {
 namespace {
 
-using K = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+using K = detail::AabbKernel;
+using Triangles = detail::AabbTriangles;
+using Tree = detail::AabbTree;
 
 class AabbSurface final : public RigidSurface {
  public:
@@ -74,11 +69,7 @@ class AabbSurface final : public RigidSurface {
         edgeN_.col(3 * f + k) = n.norm() > 1e-12 ? n.normalized() : Eigen::Vector3d(faceN_.col(f));  // folded edge
       }
     for (Eigen::Index v = 0; v < vertexN_.cols(); ++v) vertexN_.col(v).normalize();
-    tris_.reserve(static_cast<std::size_t>(nf));
-    for (Eigen::Index f = 0; f < nf; ++f) {
-      auto P = [&](int c) { return K::Point_3(V_(0, F_(c, f)), V_(1, F_(c, f)), V_(2, F_(c, f))); };
-      tris_.emplace_back(P(0), P(1), P(2));
-    }
+    tris_ = detail::aabbTriangles({V_, F_});  // after the orientation fix above
     tree_.insert(tris_.begin(), tris_.end());
     tree_.build();
     tree_.accelerate_distance_queries();

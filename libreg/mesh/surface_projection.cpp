@@ -1,10 +1,5 @@
 #include "mesh/surface_projection.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <iterator>
@@ -12,22 +7,18 @@
 #include <utility>
 
 #include "core/error.h"
+#include "mesh/aabb_triangles.h"
 
 namespace brainshift {
 
 namespace {
-using K = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+using K = detail::AabbKernel;
+using Tree = detail::AabbTree;
 }  // namespace
 
 std::vector<SurfaceProjection> projectOntoSurface(const Eigen::Matrix3Xd& points, const TriangleSurface& s) {
   if (s.F.cols() == 0) throw InputError("surface has no triangles");
-  Triangles tris;
-  tris.reserve(static_cast<std::size_t>(s.F.cols()));
-  auto P = [&](int v) { return K::Point_3(s.V(0, v), s.V(1, v), s.V(2, v)); };
-  for (Eigen::Index f = 0; f < s.F.cols(); ++f) tris.emplace_back(P(s.F(0, f)), P(s.F(1, f)), P(s.F(2, f)));
+  const detail::AabbTriangles tris = detail::aabbTriangles(s);
   // Edge use counts: 1 = boundary.
   std::map<std::pair<int, int>, int> uses;
   for (Eigen::Index f = 0; f < s.F.cols(); ++f)
@@ -75,10 +66,7 @@ std::vector<SurfaceProjection> projectOntoSurface(const Eigen::Matrix3Xd& points
 std::vector<SurfaceProjection> projectAlongDirection(const Eigen::Matrix3Xd& points, const TriangleSurface& s,
                                                      const Eigen::Vector3d& direction) {
   if (s.F.cols() == 0) throw InputError("surface has no triangles");
-  Triangles tris;
-  tris.reserve(static_cast<std::size_t>(s.F.cols()));
-  auto P = [&](int v) { return K::Point_3(s.V(0, v), s.V(1, v), s.V(2, v)); };
-  for (Eigen::Index f = 0; f < s.F.cols(); ++f) tris.emplace_back(P(s.F(0, f)), P(s.F(1, f)), P(s.F(2, f)));
+  const detail::AabbTriangles tris = detail::aabbTriangles(s);
   Tree tree(tris.begin(), tris.end());
   const Eigen::Vector3d d = direction.normalized();
   std::vector<SurfaceProjection> out(static_cast<std::size_t>(points.cols()));

@@ -108,7 +108,7 @@ void writeFacetsVtp(const TetMesh& mesh, const std::filesystem::path& path) {
   writeXml<vtkXMLPolyDataWriter>(pd, path);
 }
 
-TetMesh readMeshVtu(const std::filesystem::path& path) {
+TetMesh readMeshVtu(const std::filesystem::path& path, MeshFields* fields) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("mesh file not found: " + path.string());
   vtkObject::GlobalWarningDisplayOff();  // a corrupt file is reported once, by us, naming it
   vtkNew<vtkXMLUnstructuredGridReader> r;
@@ -142,7 +142,28 @@ TetMesh readMeshVtu(const std::filesystem::path& path) {
   if (auto* lab = ug->GetCellData()->GetArray("label"))
     for (vtkIdType c = 0; c < m; ++c) mesh.labels[c] = static_cast<int>(lab->GetComponent(c, 0));
   computeBoundaryFacets(mesh);
+  if (fields) {
+    auto take = [&](vtkDataSetAttributes* data, std::vector<MeshField>& out, bool points) {
+      for (int k = 0; k < data->GetNumberOfArrays(); ++k) {
+        vtkDataArray* a = data->GetArray(k);
+        if (!a || !a->GetName()) continue;
+        MeshField f{a->GetName(), Eigen::MatrixXd(a->GetNumberOfComponents(), a->GetNumberOfTuples())};
+        for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
+          for (int c = 0; c < a->GetNumberOfComponents(); ++c) f.values(c, t) = a->GetComponent(t, c);
+        if (points && ras && f.values.rows() == 3) f.values.topRows(2) *= -1;  // vectors RAS → LPS
+        out.push_back(std::move(f));
+      }
+    };
+    take(ug->GetPointData(), fields->point, true);
+    take(ug->GetCellData(), fields->cell, false);
+  }
   return mesh;
+}
+
+const Eigen::MatrixXd& pointField(const MeshFields& fields, const std::string& name, const std::string& source) {
+  for (const auto& f : fields.point)
+    if (f.name == name) return f.values;
+  throw InputError(source + ": no point data array '" + name + "'");
 }
 
 }  // namespace brainshift

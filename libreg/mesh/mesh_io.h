@@ -29,8 +29,13 @@ void writeMeshVtu(const TetMesh& mesh, const std::filesystem::path& path,
 void writeFacetsVtp(const TetMesh& mesh, const std::filesystem::path& path);
 
 /// Reads a `.vtu` of linear tets with cell data "label" (missing: every tet label 1).
-/// Points in a file whose SPACE is RAS are converted to LPS. Facets are recomputed.
-/// Throws InputError naming the file on a missing/corrupt file or non-tet cells.
-TetMesh readMeshVtu(const std::filesystem::path& path);
+/// Points in a file whose SPACE is RAS are converted to LPS (and so are 3-component point
+/// arrays, e.g. displacement). Facets are recomputed. With `fields`, every numeric point and
+/// cell array is returned too. Throws InputError naming the file on a missing/corrupt file
+/// or non-tet cells.
+TetMesh readMeshVtu(const std::filesystem::path& path, MeshFields* fields = nullptr);
+
+/// The point array `name` of `fields` (components × nodes). Throws InputError naming `source`.
+const Eigen::MatrixXd& pointField(const MeshFields& fields, const std::string& name, const std::string& source);
 
 }  // namespace brainshift

@@ -7,7 +7,9 @@ add_library(reg_pipeline STATIC
   registration_scene.cpp
   result_fields.cpp
   scene.cpp
-  solve_job.cpp)
+  report_job.cpp
+  solve_job.cpp
+  warp_job.cpp)
 target_link_libraries(reg_pipeline PUBLIC reg_core reg_materials reg_mesh reg_fem reg_image reg_warp reg_report
   nlohmann_json::nlohmann_json)
 brainshift_target_defaults(reg_pipeline)

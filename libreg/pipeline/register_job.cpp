@@ -21,6 +21,7 @@
 #include "mesh/mesh_io.h"
 #include "mesh/rigid_surface_aabb.h"
 #include "pipeline/output_staging.h"
+#include "pipeline/warp_job.h"
 #include "report/figures.h"
 #include "report/landmark_error.h"
 #include "report/markups_io.h"
@@ -56,12 +57,6 @@ std::vector<int> inferiorEndNodes(const TetMesh& mesh, Label label, double heigh
   for (int n : candidates)
     if (mesh.X(2, n) <= zMin + heightMm) out.push_back(n);
   return out;
-}
-
-Rgb segmentColour(Label l) {
-  static const Rgb table[] = {{128, 174, 128}, {216, 101, 79}, {230, 220, 70}, {183, 156, 220},
-                              {111, 184, 210}, {241, 214, 145}, {177, 122, 101}};
-  return table[(l - 1) % 7];
 }
 
 void writeJson(const nlohmann::json& j, const fs::path& path) {
@@ -196,24 +191,16 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
 
   // --- warp ------------------------------------------------------------------------
   t = Clock::now();
-  MeshWarpReport wr;
-  const DisplacementImage field = meshResamplingField(mesh, u, grid, {}, &wr);
-  const ScalarImage warped = resampleImage(preop, field, opt.interpolation);
-  const LabelImage warpedLabels = resampleLabels(labels, field);
+  const WarpResult w = warpStage(mesh, u, grid, preop, &labels, opt.interpolation);
+  const DisplacementImage& field = w.field;
+  const ScalarImage& warped = w.warped;
+  const LabelImage& warpedLabels = w.warpedLabels;
   stage("warp", t);
 
   // --- outputs ---------------------------------------------------------------------
   t = Clock::now();
-  writeScalarImage(warped, staging.file("warped_t1.nrrd"));
-  writeLabelImage(warpedLabels, staging.file("warped_labels.nrrd"));
-  std::vector<SegmentInfo> segments;
-  for (Label l : opt.meshLabels) {
-    const auto it = opt.names.find(l);
-    segments.push_back({l, it != opt.names.end() ? it->second : "label" + std::to_string(l), segmentColour(l)});
-  }
-  writeSegmentation(warpedLabels, segments, staging.file("warped_labels.seg.nrrd"));
-  writeDisplacementFieldH5(field, staging.file("displacement_field.h5"));
-  writeDisplacementFieldNrrd(field, staging.file("displacement_field.nrrd"));
+  const std::vector<SegmentInfo> segments = segmentInfos(opt.meshLabels, opt.names);
+  writeWarpOutputs(w, segments, staging);
   MeshFields mf;
   mf.point.push_back({"displacement", u});
   writeMeshVtu(mesh, staging.file("mesh_preop.vtu"), mf);

@@ -12,6 +12,8 @@
 #include "phantom_writer.h"
 #include "pipeline/register_job.h"
 #include "pipeline/registration_scene.h"
+#include "pipeline/report_job.h"
+#include "pipeline/warp_job.h"
 #include "report/markups_io.h"
 #include "warp/displacement_field_io.h"
 
@@ -119,6 +121,28 @@ TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
     if (s.name == "tumour" || s.name == "ventricles") {
       EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
     }
+  // The warp and report stages alone, from register's files, reproduce its outputs.
+  WarpJobInputs wi;
+  wi.mesh = out / "mesh_preop.vtu";
+  wi.image = in.preopImage;
+  wi.labels = in.preopLabels;
+  const fs::path outWarp = out.string() + "_warp", outReport = out.string() + "_report";
+  fs::remove_all(outWarp);
+  fs::remove_all(outReport);
+  runWarpJob(wi, outWarp);
+  EXPECT_EQ(readLabelImage(outWarp / "warped_labels.nrrd").data, readLabelImage(out / "warped_labels.nrrd").data);
+  ReportJobInputs ri;
+  ri.preopLabels = in.preopLabels;
+  ri.warpedLabels = outWarp / "warped_labels.nrrd";
+  ri.field = outWarp / "displacement_field.nrrd";
+  runReportJob(ri, {{3, "tumour"}}, outReport);
+  const PointList cogs = readPointList(outReport / "cog_predicted.mrk.json"), pre = readPointList(outReport / "cog_preop.mrk.json");
+  ASSERT_EQ(cogs.points.size(), pre.points.size());
+  for (std::size_t k = 0; k < cogs.points.size(); ++k)
+    if (cogs.points[k].label == "tumour") {
+      EXPECT_LT((cogs.points[k].lps - pre.points[k].lps - t).cwiseAbs().maxCoeff(), 0.05);
+    }
+
   // The node file must fit the mesh: one id too many is an input error naming the file.
   std::ofstream(nodes, std::ios::app) << nodeCount << " 0 0 0\n";
   const fs::path out2 = out.string() + "_bad";

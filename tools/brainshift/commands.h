@@ -9,6 +9,8 @@ void addPhantomCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
 void addSolveCommand(CLI::App& app);
 void addRegisterCommand(CLI::App& app);
+void addWarpCommand(CLI::App& app);
+void addReportCommand(CLI::App& app);
 /// Slicer CLI-module XML of `register` (also printed by `brainshift --xml`).
 const char* registerXml();
 

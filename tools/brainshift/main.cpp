@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   cli::addMeshCommand(app);
   cli::addSolveCommand(app);
   cli::addRegisterCommand(app);
+  cli::addWarpCommand(app);
+  cli::addReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -26,6 +26,7 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(+ : corrected)
   for (int k = 0; k < n; ++k) {
     const int i = contact.nodes[k];
+    if (!u.col(i).allFinite()) continue;
     corrected += project(contact.surface->query(X.col(i) + u.col(i)), X.col(i), u, du, i);
   }
   return corrected;
@@ -41,7 +42,8 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
   for (int k = 0; k < n; ++k) {
     const int i = contact.nodes[k];
     const Eigen::Vector3d x = X.col(i) + u.col(i);
-    if (caches[k].provablyInside(x)) continue;
+    // A non-finite state is the solver's to report; the surface must not see it.
+    if (!x.allFinite() || caches[k].provablyInside(x)) continue;
     corrected += project(contact.surface->queryCached(x, caches[k]), X.col(i), u, du, i);
   }
   return corrected;

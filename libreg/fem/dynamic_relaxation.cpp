@@ -124,7 +124,9 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   auto estimateLambdaMax = [&](int iterations) {
     if (opt.maxEigenIterations <= 0 || backoffs > 0) return;  // after a back-off: trust only the bound
     model.internalForce(u, f, ws);
-    lmaxEstimate = powerIterationLambdaMax(model, u, f, freeMask, mass, eigenVector, ws, iterations, hMin);
+    const double estimate = powerIterationLambdaMax(model, u, f, freeMask, mass, eigenVector, ws, iterations, hMin);
+    if (!(estimate > 0) || !std::isfinite(estimate)) return;  // no usable estimate: keep the current λmax
+    lmaxEstimate = estimate;
     lmax = std::clamp(opt.maxEigenSafety * lmaxEstimate, 1e-3, 1.0);
     lmin = std::min(lmin, 0.25 * lmax);
     hb = heavyBall(lmax, lmin, opt.timeStepScale);
@@ -137,7 +139,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   const double maxPrescribed = dofs.value.cwiseAbs().maxCoeff();
   const int loadSteps =
       opt.loadSteps > 0 ? opt.loadSteps
-                        : std::clamp(std::max(static_cast<int>(2 * M_PI / std::sqrt(lmin)),
+                        : std::clamp(std::max(static_cast<int>(2 * M_PI / std::sqrt(lmin / lmax)),
                                               static_cast<int>(std::ceil(1.875 * maxPrescribed / (0.02 * hMin)))),
                                      50, 20000);
   rep.timings.push_back({"setup", since(tStart)});

@@ -34,6 +34,14 @@ void OutputStaging::adopt(const std::string& name) {
   if (std::find(names_.begin(), names_.end(), name) == names_.end()) names_.push_back(name);
 }
 
+void OutputStaging::removeStale(const std::vector<std::string>& names) {
+  for (const auto& n : names) {
+    std::error_code ec;
+    fs::remove(out_ / n, ec);
+    if (ec) throw OutputError((out_ / n).string() + ": cannot remove the stale output: " + ec.message());
+  }
+}
+
 std::vector<fs::path> OutputStaging::commit() {
   std::vector<fs::path> done;
   for (const auto& n : names_) {

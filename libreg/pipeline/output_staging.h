@@ -22,6 +22,9 @@ class OutputStaging {
   const std::filesystem::path& directory() const { return dir_; }
   /// Records a file some writer created in the staging directory by itself.
   void adopt(const std::string& name);
+  /// Deletes these files from the output directory (outputs of an earlier run that this
+  /// run will not replace, so the directory never mixes two runs).
+  void removeStale(const std::vector<std::string>& names);
   /// Moves every recorded file into the output directory (each rename atomic). Returns the final paths.
   std::vector<std::filesystem::path> commit();
 

@@ -67,6 +67,12 @@ void writeJson(const nlohmann::json& j, const fs::path& path) {
   });
 }
 
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 // Material with its moduli, for the report.
 std::string describe(const Material& m) {
   char b[128];
@@ -146,9 +152,9 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   for (std::size_t k = 0; k < loads.ids.size(); ++k)
     bc.prescribed.push_back({loads.ids[k], loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
   std::vector<std::string> conditions = loads.summary;
-  conditions.push_back(std::to_string(bc.fixedNodes.size()) + " exterior nodes fixed within " +
-                       std::to_string(opt.fixedInferiorMm) + " mm of the inferior end of label " +
-                       std::to_string(opt.fixedLabel));
+  if (opt.fixedInferiorMm > 0)
+    conditions.push_back(std::to_string(bc.fixedNodes.size()) + " exterior nodes fixed within " +
+                         num(opt.fixedInferiorMm) + " mm of the inferior end of label " + std::to_string(opt.fixedLabel));
   std::unique_ptr<RigidSurface> skull;
   ContactConstraint contact;
   if (opt.skullContact) {
@@ -185,6 +191,13 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   const nlohmann::json sj = solveJson(outcome.solve, loads, conditions, mesh.nodeCount(), mesh.tetCount());
   writeJson(sj, staging.file("solve.json"));
   if (!outcome.solve.converged()) {
+    // Only solve.json: nothing of an earlier run may remain beside it looking valid.
+    staging.removeStale({"warped_t1.nrrd", "warped_labels.nrrd", "warped_labels.seg.nrrd", "displacement_field.h5",
+                         "displacement_field.nrrd", "mesh_preop.vtu", "mesh_intraop.vtu", "report.json", "report.md",
+                         "report_structures.tsv", "report_structures.schema.tsv", "report_timings.tsv",
+                         "report_timings.schema.tsv", "report_landmarks.tsv", "report_landmarks.schema.tsv",
+                         "cog_preop.mrk.json", "cog_predicted.mrk.json", "cog_observed.mrk.json", "figure_axial.png",
+                         "figure_coronal.png", "figure_displacement.png"});
     outcome.written = staging.commit();
     return outcome;
   }
@@ -216,11 +229,15 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   for (const auto& s : segments) specs.push_back({s.value, s.name});
   rep.structures = structureReports(labels, warpedLabels, haveIntraopLabels ? &intraopLabels : nullptr, specs);
   {
-    // A structure partly outside the output grid has the COG of its visible part only.
-    std::map<Label, double> visible;
+    // A structure partly outside the output grid has the COG of its visible part only:
+    // compare its voxels there with its deformed mesh volume (compression is not a crop).
+    std::map<Label, double> visible, deformedVolume;
     for (Label l : warpedLabels.data) visible[l] += grid.voxelVolume();
+    for (int e = 0; e < deformed.tetCount(); ++e)
+      deformedVolume[static_cast<Label>(deformed.labels[e])] += tetVolume(deformed, e);
     for (const auto& st : rep.structures) {
-      const double fraction = st.preopVolumeMm3 > 0 ? visible[st.label] / st.preopVolumeMm3 : 1.0;
+      const double v = deformedVolume[st.label];
+      const double fraction = v > 0 ? visible[st.label] / v : 1.0;
       if (fraction < 0.98)
         rep.notes.push_back(st.name + ": only " + std::to_string(static_cast<int>(std::lround(100 * fraction))) +
                             " % of it lies in the output field of view; its centres of gravity are those of that part");
@@ -236,19 +253,14 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   rep.minJacobian = outcome.solve.minJ;
   for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
   rep.drivenNodes = loads.ids.size();
-  auto num = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return std::string(b);
-  };
   rep.modelled = std::to_string(mesh.tetCount()) + " averaged-pressure tets (" + num(opt.meshSizeMm) + " mm) of labels";
   for (int l : meshLabelSet) rep.modelled += " " + std::to_string(l);
-  rep.modelled += ", bi-modular (E 1800 Pa compression / 900 Pa extension";
+  rep.modelled += ", " + describe(Bimodular{});
   for (const auto& [l, m] : opt.materials)
     if (meshLabelSet.count(l)) rep.modelled += "; label " + std::to_string(l) + ": " + describe(m);
-  rep.modelled += "), " +
-                  std::string(opt.skullContact ? "frictionless skull contact, " : "") +
-                  "inferior end of label " + std::to_string(opt.fixedLabel) + " fixed; dynamic relaxation to " +
+  rep.modelled += std::string(opt.skullContact ? ", frictionless skull contact" : "") +
+                  (opt.fixedInferiorMm > 0 ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed" : "") +
+                  "; dynamic relaxation to " +
                   num(opt.toleranceMm) + " mm (" + std::to_string(outcome.solve.iterations) + " steps)";
 
   if (opt.figures) {

@@ -20,6 +20,9 @@ std::vector<fs::path> runReportJob(const ReportJobInputs& in, const std::map<Lab
   const LabelImage preop = readLabelImage(in.preopLabels), warped = readLabelImage(in.warpedLabels);
   LabelImage intraop;
   if (!in.intraopLabels.empty()) intraop = readLabelImage(in.intraopLabels);
+  if (in.preopLandmarks.empty() != in.intraopLandmarks.empty())
+    throw InputError("landmarks: both the preop and the intraop landmark files are needed (got only " +
+                     (in.preopLandmarks.empty() ? in.intraopLandmarks : in.preopLandmarks).string() + ")");
   if (!in.preopLandmarks.empty() && in.field.empty())
     throw InputError(in.preopLandmarks.string() + ": landmarks need the displacement field (--field)");
   RegistrationReport rep;

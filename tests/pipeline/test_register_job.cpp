@@ -117,10 +117,13 @@ TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
   in.evidence.nodeDisplacements = nodes;
   const RegistrationOutcome r = runRegistration(in, o, out);
   ASSERT_TRUE(r.solve.converged()) << r.solve.message;
+  int checked = 0;
   for (const auto& s : r.report.structures)
     if (s.name == "tumour" || s.name == "ventricles") {
+      ++checked;
       EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
     }
+  EXPECT_EQ(checked, 2);
   // The warp and report stages alone, from register's files, reproduce its outputs.
   WarpJobInputs wi;
   wi.mesh = out / "mesh_preop.vtu";
@@ -137,11 +140,14 @@ TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
   ri.field = outWarp / "displacement_field.nrrd";
   runReportJob(ri, {{3, "tumour"}}, outReport);
   const PointList cogs = readPointList(outReport / "cog_predicted.mrk.json"), pre = readPointList(outReport / "cog_preop.mrk.json");
-  ASSERT_EQ(cogs.points.size(), pre.points.size());
-  for (std::size_t k = 0; k < cogs.points.size(); ++k)
-    if (cogs.points[k].label == "tumour") {
-      EXPECT_LT((cogs.points[k].lps - pre.points[k].lps - t).cwiseAbs().maxCoeff(), 0.05);
-    }
+  int tumours = 0;
+  for (const auto& c : cogs.points)
+    for (const auto& p : pre.points)
+      if (c.label == "tumour" && p.label == "tumour") {
+        ++tumours;
+        EXPECT_LT((c.lps - p.lps - t).cwiseAbs().maxCoeff(), 0.05);
+      }
+  EXPECT_EQ(tumours, 1);
 
   // The node file must fit the mesh: one id too many is an input error naming the file.
   std::ofstream(nodes, std::ios::app) << nodeCount << " 0 0 0\n";

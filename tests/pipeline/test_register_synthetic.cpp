@@ -62,8 +62,10 @@ TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTru
   const TetMesh before = readMeshVtu(dir / "register/mesh_preop.vtu");
   const TetMesh after = readMeshVtu(dir / "register/mesh_intraop.vtu");
   std::printf("  structure    predicted shift (LPS mm)      true shift          error\n");
+  int compared = 0;
   for (const StructureCog& truth : intraop.cogs) {
     if (truth.label != kTumour && truth.label != kVentricles) continue;
+    ++compared;
     const Eigen::Vector3d predicted = meshCog(after, truth.label) - meshCog(before, truth.label);
     const Eigen::Vector3d trueShift = truth.intraopMesh - truth.preopMesh;
     const Eigen::Vector3d e = predicted - trueShift;
@@ -72,13 +74,17 @@ TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTru
                 e.z());
     EXPECT_LT(e.cwiseAbs().maxCoeff(), 0.5) << labelName(truth.label);
   }
+  EXPECT_EQ(compared, 2);
   // Ventricles' 95 % Hausdorff distance of warped preop vs intraop labels.
+  int ventricles = 0;
   for (const auto& s : r.report.structures)
     if (s.label == kVentricles) {
+      ++ventricles;
       ASSERT_TRUE(s.hausdorff95Mm.has_value());
       std::printf("  ventricles HD95 %.2f mm, Dice %.3f\n", *s.hausdorff95Mm, s.dice.value_or(-1));
       EXPECT_LE(*s.hausdorff95Mm, 1.5);
     }
+  EXPECT_EQ(ventricles, 1);
   // Mean displacement error inside the (intraop) brain, reported.
   const DisplacementImage est = readDisplacementField(dir / "register/displacement_field.nrrd");
   ASSERT_EQ(est.data.size(), intraop.field.data.size());

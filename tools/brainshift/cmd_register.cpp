@@ -82,7 +82,8 @@ void addRegisterCommand(CLI::App& app) {
     RegistrationOptions o;
     std::string interpolation = "linear";
     bool quiet = false, noFigures = false, noContact = false, xml = false;
-    double tumourStiffness = 3, ventricleE = 100;
+    double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
+    CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr;
   };
   auto a = std::make_shared<Args>();
   auto* c = app.add_subcommand("register", "Brain-shift registration: mesh → loads from intraop evidence → solve → warp → report");
@@ -102,8 +103,8 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--interpolation", a->interpolation, "T1 resampling: linear | bspline")->check(CLI::IsMember({"linear", "bspline"}))->capture_default_str();
   c->add_flag("--no-contact", a->noContact, "no skull contact (undriven surface nodes free)");
   c->add_option("--fixed-inferior-mm", a->o.fixedInferiorMm, "fix the brainstem's exterior nodes this far above its lowest point, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  c->add_option("--tumour-stiffness", a->tumourStiffness, "tumour: bi-modular with the parenchyma's moduli × this")->check(CLI::PositiveNumber)->capture_default_str();
-  c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: bi-modular like the parenchyma")->check(CLI::NonNegativeNumber)->capture_default_str();
+  a->tumourGiven = c->add_option("--tumour-stiffness", a->tumourStiffness, "tumour: bi-modular with the parenchyma's moduli × this")->check(CLI::PositiveNumber)->capture_default_str();
+  a->ventricleGiven = c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: bi-modular like the parenchyma")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
   c->callback([a] {
@@ -126,9 +127,13 @@ void addRegisterCommand(CLI::App& app) {
       o.interpolation = a->interpolation == "bspline" ? Interpolation::BSpline : Interpolation::Linear;
       o.skullContact = !a->noContact;
       o.figures = !a->noFigures;
-      o.materials[3] = Bimodular::fromYoungPoisson(1800 * a->tumourStiffness, 900 * a->tumourStiffness, 0.49);
-      if (a->ventricleE > 0) o.materials[2] = NeoHookean::fromYoungPoisson(a->ventricleE, 0.1);
-      else o.materials.erase(2);
+      // Only flags actually given replace the library's default materials.
+      if (a->tumourGiven->count())
+        o.materials[3] = Bimodular::fromYoungPoisson(1800 * a->tumourStiffness, 900 * a->tumourStiffness, 0.49);
+      if (a->ventricleGiven->count()) {
+        if (a->ventricleE > 0) o.materials[2] = NeoHookean::fromYoungPoisson(a->ventricleE, 0.1);
+        else o.materials.erase(2);
+      }
     }
     o.verbose = !a->quiet;
     const RegistrationOutcome r = runRegistration(in, o, a->out);

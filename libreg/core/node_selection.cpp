@@ -39,6 +39,14 @@ NodeSet nodesOnInterface(const TetMesh& m, int a, int b) {
   return sortedUnique(std::move(out));
 }
 
+NodeSet exteriorNodes(const TetMesh& m) {
+  NodeSet out;
+  for (Eigen::Index f = 0; f < m.facets.cols(); ++f)
+    if (m.facetLabels(1, f) == 0)
+      for (int c = 0; c < 3; ++c) out.push_back(m.facets(c, f));
+  return sortedUnique(std::move(out));
+}
+
 NodeSet nodesOfLabel(const TetMesh& m, int label) {
   NodeSet out;
   for (int t = 0; t < m.tetCount(); ++t)

@@ -13,6 +13,8 @@ using NodeSet = std::vector<int>;  ///< sorted, unique node ids
 
 /// Nodes of the facets between labels a and b (either order; 0 = exterior).
 NodeSet nodesOnInterface(const TetMesh& mesh, int a, int b);
+/// Nodes of the exterior facets (outside label 0), whatever the label inside.
+NodeSet exteriorNodes(const TetMesh& mesh);
 /// Nodes of the tets carrying `label`.
 NodeSet nodesOfLabel(const TetMesh& mesh, int label);
 /// Nodes with lo ≤ X ≤ hi componentwise.

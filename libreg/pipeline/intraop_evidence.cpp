@@ -22,14 +22,6 @@ std::string mm(double v) {
   return b;
 }
 
-std::vector<int> exteriorNodes(const TetMesh& mesh) {
-  std::set<int> s;
-  for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f)
-    if (mesh.facetLabels(1, f) == 0)
-      for (int c = 0; c < 3; ++c) s.insert(mesh.facets(c, f));
-  return {s.begin(), s.end()};
-}
-
 // Barycentric coordinates of x in tet t (reference configuration).
 Eigen::Vector4d barycentric(const TetMesh& mesh, int t, const Eigen::Vector3d& x) {
   const Eigen::Vector3d X0 = mesh.X.col(mesh.tets(0, t));

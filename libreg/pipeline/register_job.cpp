@@ -10,6 +10,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/node_selection.h"
 #include "fem/boundary_conditions.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
@@ -38,18 +39,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::set<int> exteriorNodes(const TetMesh& mesh, int ownerLabel = -1) {
-  std::set<int> s;
-  for (Eigen::Index f = 0; f < mesh.facets.cols(); ++f)
-    if (mesh.facetLabels(1, f) == 0 && (ownerLabel < 0 || mesh.facetLabels(0, f) == ownerLabel))
-      for (int c = 0; c < 3; ++c) s.insert(mesh.facets(c, f));
-  return s;
-}
-
 // Exterior nodes of `label` (or of the whole mesh when it has none) within `heightMm`
 // above their lowest point (LPS z is superior).
 std::vector<int> inferiorEndNodes(const TetMesh& mesh, Label label, double heightMm) {
-  std::set<int> candidates = exteriorNodes(mesh, label);
+  NodeSet candidates = nodesOnInterface(mesh, label, 0);
   if (candidates.empty()) candidates = exteriorNodes(mesh);
   double zMin = INFINITY;
   for (int n : candidates) zMin = std::min(zMin, mesh.X(2, n));

@@ -66,7 +66,9 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
       }
       if (o.meshLabels.empty()) m.fail("labels", "at least one label");
     }
-    o.fixedLabel = static_cast<Label>(m.integer("fixed_label", o.fixedLabel));
+    const int fixedLabel = m.integer("fixed_label", o.fixedLabel);
+    if (fixedLabel <= 0 || fixedLabel > 65535) m.fail("fixed_label", "label values are 1..65535");
+    o.fixedLabel = static_cast<Label>(fixedLabel);
     o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
     if (!(o.fixedInferiorMm >= 0)) m.fail("fixed_inferior_mm", "must be ≥ 0 (0: nothing fixed)");
     o.skullContact = m.boolean("skull_contact", o.skullContact);
@@ -87,7 +89,9 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
   if (top.has("report")) {
     JsonObject r(top.value("report"), top.path("report"));
     o.figures = r.boolean("figures", o.figures);
-    o.figureLabel = static_cast<Label>(r.integer("figure_label", o.figureLabel));
+    const int figureLabel = r.integer("figure_label", o.figureLabel);
+    if (figureLabel <= 0 || figureLabel > 65535) r.fail("figure_label", "label values are 1..65535");
+    o.figureLabel = static_cast<Label>(figureLabel);
     r.done();
   }
   top.done();

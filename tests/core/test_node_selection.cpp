@@ -60,6 +60,7 @@ TEST(NodeSelection, InterfaceAndExteriorSurfaces) {
   EXPECT_EQ(nodesOnInterface(m, 2, 1), nodesOnInterface(m, 1, 2));
   // Exterior: all 26 boundary nodes of the 3×3×3 grid, split by label side.
   EXPECT_EQ(uniteNodes(nodesOnInterface(m, 1, 0), nodesOnInterface(m, 2, 0)).size(), 26u);
+  EXPECT_EQ(exteriorNodes(m), uniteNodes(nodesOnInterface(m, 1, 0), nodesOnInterface(m, 2, 0)));
   EXPECT_TRUE(nodesOnInterface(m, 1, 7).empty());
 }
 

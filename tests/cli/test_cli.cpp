@@ -183,3 +183,18 @@ TEST(Cli, BadSceneExitsThreeNamingTheKey) {
   EXPECT_NE(r.out.find("mesh.file"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "out"));
 }
+
+TEST(Cli, XmlDescribesRegisterForSlicerAndRegisterNeedsEvidence) {
+  for (const char* args : {"--xml", "register --xml"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 0) << args;
+    EXPECT_EQ(r.out.rfind("<?xml", 0), 0u) << r.out;
+    for (const char* flag : {"<longflag>preop</longflag>", "<longflag>labels</longflag>",
+                             "<longflag>intraop-surface</longflag>", "<longflag>out</longflag>", "</executable>"})
+      EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+  const fs::path d = dir();
+  const CliRun missing = run("register --out " + (d / "out").string());
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_NE(missing.out.find("--preop"), std::string::npos) << missing.out;
+}

@@ -6,8 +6,7 @@ function(brainshift_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    BRAINSHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BRAINSHIFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    BRAINSHIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   brainshift_target_defaults(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()

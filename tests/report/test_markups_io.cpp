@@ -74,7 +74,11 @@ void validate(const json& v, const json& schema, const std::string& where, std::
   }
 }
 
-json markupsSchema() { return readJson(std::filesystem::path(BRAINSHIFT_SHARED_DIR) / "slicer/markups-schema-v1.0.3.json"); }
+// Slicer's markups schema, vendored from the project's shared/slicer/ so that a clean clone
+// alone runs the test.
+json markupsSchema() {
+  return readJson(std::filesystem::path(BRAINSHIFT_SOURCE_DIR) / "tests/data/markups-schema-v1.0.3.json");
+}
 
 TEST(MarkupsIo, WrittenFileSatisfiesTheSlicerSchema) {
   const auto dir = test::scratchDir("markups_schema");

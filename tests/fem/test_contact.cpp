@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <memory>
 
 #include "core/rigid_surface.h"
 #include "fem/contact.h"
@@ -39,89 +40,82 @@ TEST(Contact, ProjectsCrossedNodesAndRemovesOutwardMomentum) {
 }
 
 // A block pushed onto a tilted frictionless rigid plane by a bonded top plate (1 mm along
-// the plane normal) equals the rotated solution of the same block on rollers: nodes slide
-// freely and none crosses the plane.
-TEST(Contact, FrictionlessPlaneEqualsRollerSupport) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
-  const TetMesh mesh = jitteredBox(3, 10.0 / 3);
-  const Material mat = NeoHookean::fromYoungPoisson(3000, 0.45);
-  BoundaryConditions ref;  // rollers u_z = 0 at z = 0, top u = −e_z (unrotated, Newton)
-  std::vector<int> bottom;
-  for (int n = 0; n < mesh.nodeCount(); ++n) {
-    const Eigen::Vector3d x = mesh.X.col(n);
-    if (x.z() < 1e-9) {
-      ref.prescribed.push_back({n, Eigen::Vector3d::Zero(), {false, false, true}});
-      bottom.push_back(n);
+// the plane normal), and its reference: the unrotated block on rollers u_z = 0 at z = 0,
+// solved by Newton and rotated.
+struct TiltedPlaneScene {
+  Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  TetMesh mesh = jitteredBox(3, 10.0 / 3), rotated;
+  std::vector<int> bottom;   // nodes on the plane
+  Eigen::Matrix3Xd uRollers;  // R × the roller solution
+  BoundaryConditions bc;      // the rotated top plate
+  Plane plane{Eigen::Vector3d::Zero(), -R.col(2)};
+  std::unique_ptr<FeModel> model;
+
+  TiltedPlaneScene() {
+    const Material mat = NeoHookean::fromYoungPoisson(3000, 0.45);
+    BoundaryConditions ref;
+    for (int n = 0; n < mesh.nodeCount(); ++n) {
+      const Eigen::Vector3d x = mesh.X.col(n);
+      if (x.z() < 1e-9) {
+        ref.prescribed.push_back({n, Eigen::Vector3d::Zero(), {false, false, true}});
+        bottom.push_back(n);
+      }
+      if (x.z() > 10 - 1e-9) {
+        ref.prescribed.push_back({n, Eigen::Vector3d(0, 0, -1), {true, true, true}});
+        bc.prescribed.push_back({n, R * Eigen::Vector3d(0, 0, -1), {true, true, true}});
+      }
     }
-    if (x.z() > 10 - 1e-9) ref.prescribed.push_back({n, Eigen::Vector3d(0, 0, -1), {true, true, true}});
+    const FeModel model0(mesh, {{1, mat, 1e-3}});
+    Eigen::Matrix3Xd u0;
+    EXPECT_TRUE(solveNewton(model0, ref, u0).converged());
+    uRollers = R * u0;
+    rotated = mesh;
+    rotated.X = R * mesh.X;
+    model = std::make_unique<FeModel>(rotated, std::vector<RegionMaterial>{{1, mat, 1e-3}});
   }
-  const FeModel model0(mesh, {{1, mat, 1e-6}});
-  Eigen::Matrix3Xd u0;
-  ASSERT_TRUE(solveNewton(model0, ref, u0).converged());
-  TetMesh rotated = mesh;
-  rotated.X = R * mesh.X;
-  const FeModel model(rotated, {{1, mat, 1e-6}});
-  BoundaryConditions bc;
-  for (int n = 0; n < mesh.nodeCount(); ++n)
-    if (mesh.X(2, n) > 10 - 1e-9) bc.prescribed.push_back({n, R * Eigen::Vector3d(0, 0, -1), {true, true, true}});
-  const Plane plane(Eigen::Vector3d::Zero(), -R.col(2));
+  // Smallest signed height of a deformed node above the plane, mm.
+  double lowest(const Eigen::Matrix3Xd& u) const {
+    double h = 1e9;
+    for (int i = 0; i < model->nodeCount(); ++i) h = std::min(h, R.col(2).dot(rotated.X.col(i) + u.col(i)));
+    return h;
+  }
+};
+
+// Dynamic relaxation with contact equals the rotated roller solution: nodes slide freely
+// and none crosses the plane.
+TEST(Contact, FrictionlessPlaneEqualsRollerSupport) {
+  const TiltedPlaneScene s;
   DynamicRelaxationOptions opt;
   opt.tolerance = 1e-4;
-  opt.contact = {&plane, bottom};
+  opt.contact = {&s.plane, s.bottom};
   Eigen::Matrix3Xd u;
-  const SolveReport rep = solveDynamicRelaxation(model, bc, u, opt);
+  const SolveReport rep = solveDynamicRelaxation(*s.model, s.bc, u, opt);
   ASSERT_EQ(rep.status, SolveStatus::Converged) << rep.message;
-  const double err = (u - R * u0).colwise().norm().maxCoeff();
-  double lowest = 1e9;
-  for (int i = 0; i < model.nodeCount(); ++i) lowest = std::min(lowest, R.col(2).dot(rotated.X.col(i) + u.col(i)));
-  std::printf("contact vs rollers: max nodal difference %.2e mm, lowest node %.1e mm\n", err, lowest);
+  const double err = (u - s.uRollers).colwise().norm().maxCoeff();
+  std::printf("contact vs rollers: max nodal difference %.2e mm, lowest node %.1e mm\n", err, s.lowest(u));
   EXPECT_LT(err, 1e-3);
-  EXPECT_GT(lowest, -1e-12);
+  EXPECT_GT(s.lowest(u), -1e-12);
 }
 
-// The same tilted-plane scene solved by Newton with augmented-Lagrangian contact: equal to
-// the rotated roller solution and to dynamic relaxation within DR's tolerance.
+// The same scene solved by Newton with augmented-Lagrangian contact: equal to the rotated
+// roller solution and to dynamic relaxation within DR's tolerance.
 TEST(Contact, NewtonFrictionlessPlaneEqualsRollerSupportAndDynamicRelaxation) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
-  const TetMesh mesh = jitteredBox(3, 10.0 / 3);
-  const Material mat = NeoHookean::fromYoungPoisson(3000, 0.45);
-  BoundaryConditions ref;
-  std::vector<int> bottom;
-  for (int n = 0; n < mesh.nodeCount(); ++n) {
-    const Eigen::Vector3d x = mesh.X.col(n);
-    if (x.z() < 1e-9) {
-      ref.prescribed.push_back({n, Eigen::Vector3d::Zero(), {false, false, true}});
-      bottom.push_back(n);
-    }
-    if (x.z() > 10 - 1e-9) ref.prescribed.push_back({n, Eigen::Vector3d(0, 0, -1), {true, true, true}});
-  }
-  const FeModel model0(mesh, {{1, mat, 1e-3}});
-  Eigen::Matrix3Xd u0;
-  ASSERT_TRUE(solveNewton(model0, ref, u0).converged());
-  TetMesh rotated = mesh;
-  rotated.X = R * mesh.X;
-  const FeModel model(rotated, {{1, mat, 1e-3}});
-  BoundaryConditions bc;
-  for (int n = 0; n < mesh.nodeCount(); ++n)
-    if (mesh.X(2, n) > 10 - 1e-9) bc.prescribed.push_back({n, R * Eigen::Vector3d(0, 0, -1), {true, true, true}});
-  const Plane plane(Eigen::Vector3d::Zero(), -R.col(2));
+  const TiltedPlaneScene s;
   NewtonOptions no;
-  no.contact = {&plane, bottom};
+  no.contact = {&s.plane, s.bottom};
   Eigen::Matrix3Xd un;
-  const SolveReport rn = solveNewton(model, bc, un, no);
+  const SolveReport rn = solveNewton(*s.model, s.bc, un, no);
   ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
   DynamicRelaxationOptions dro;
   dro.tolerance = 1e-4;
-  dro.contact = {&plane, bottom};
+  dro.contact = {&s.plane, s.bottom};
   Eigen::Matrix3Xd ud;
-  ASSERT_TRUE(solveDynamicRelaxation(model, bc, ud, dro).converged());
-  const double errRollers = (un - R * u0).colwise().norm().maxCoeff();
+  ASSERT_TRUE(solveDynamicRelaxation(*s.model, s.bc, ud, dro).converged());
+  const double errRollers = (un - s.uRollers).colwise().norm().maxCoeff();
   const double errDR = (un - ud).colwise().norm().maxCoeff();
-  double lowest = 1e9;
-  for (int i = 0; i < model.nodeCount(); ++i) lowest = std::min(lowest, R.col(2).dot(rotated.X.col(i) + un.col(i)));
-  std::printf("Newton contact vs rollers %.2e mm, vs DR %.2e mm, lowest node %.1e mm\n%s\n", errRollers, errDR, lowest,
-              rn.message.c_str());
+  std::printf("Newton contact vs rollers %.2e mm, vs DR %.2e mm, lowest node %.1e mm\n%s\n", errRollers, errDR,
+              s.lowest(un), rn.message.c_str());
   EXPECT_LT(errRollers, 1e-6);
   EXPECT_LT(errDR, dro.tolerance);
-  EXPECT_GT(lowest, -no.contactTolerance);
+  EXPECT_GT(s.lowest(un), -no.contactTolerance);
 }

@@ -2,6 +2,8 @@
 // 1 mm away stops at the wall, slides freely along it, and the wall pushes only normally.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "fem/box_mesh.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
@@ -27,21 +29,36 @@ TriangleSurface boxSurface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
 }
 }  // namespace
 
-TEST(Contact, BlockStopsAtARigidWallAndSlidesFreely) {
-  BoxMeshOptions bo;
-  bo.nx = bo.ny = bo.nz = 4;
-  const TetMesh mesh = boxMesh(bo);  // [0, 10]³
-  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}});
-  const auto wall = makeRigidSurface(boxSurface({-5, -5, -5}, {11, 15, 15}));
+// A 10 mm block pushed 3 mm along x (its x = 0 face prescribed) into a rigid wall at x = 11;
+// its x = 10 face is in contact.
+struct WallScene {
+  TetMesh mesh = [] {
+    BoxMeshOptions bo;
+    bo.nx = bo.ny = bo.nz = 4;
+    return boxMesh(bo);  // [0, 10]³
+  }();
+  FeModel model{mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-3}}};
+  std::unique_ptr<RigidSurface> wall = makeRigidSurface(boxSurface({-5, -5, -5}, {11, 15, 15}));
   BoundaryConditions bc;
   std::vector<int> face;
-  for (int i = 0; i < mesh.nodeCount(); ++i) {
-    if (mesh.X(0, i) < 1e-9) bc.prescribed.push_back({i, Eigen::Vector3d(3, 0, 0), {true, true, true}});
-    if (mesh.X(0, i) > 10 - 1e-9) face.push_back(i);
+  WallScene() {
+    for (int i = 0; i < mesh.nodeCount(); ++i) {
+      if (mesh.X(0, i) < 1e-9) bc.prescribed.push_back({i, Eigen::Vector3d(3, 0, 0), {true, true, true}});
+      if (mesh.X(0, i) > 10 - 1e-9) face.push_back(i);
+    }
   }
+};
+
+TEST(Contact, BlockStopsAtARigidWallAndSlidesFreely) {
+  const WallScene w;
+  const TetMesh& mesh = w.mesh;
+  const FeModel& model = w.model;
+  const auto& bc = w.bc;
+  const auto& face = w.face;
+  const auto* wall = w.wall.get();
   DynamicRelaxationOptions o;
   o.tolerance = 1e-5;
-  o.contact = {wall.get(), face};
+  o.contact = {wall, face};
   Eigen::Matrix3Xd u;
   const SolveReport r = solveDynamicRelaxation(model, bc, u, o);
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
@@ -65,24 +82,19 @@ TEST(Contact, BlockStopsAtARigidWallAndSlidesFreely) {
 
 // The same wall scene with Newton (augmented-Lagrangian contact) gives DR's answer.
 TEST(Contact, NewtonMatchesDynamicRelaxationAtARigidWall) {
-  BoxMeshOptions bo;
-  bo.nx = bo.ny = bo.nz = 4;
-  const TetMesh mesh = boxMesh(bo);
-  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-3}});
-  const auto wall = makeRigidSurface(boxSurface({-5, -5, -5}, {11, 15, 15}));
-  BoundaryConditions bc;
-  std::vector<int> face;
-  for (int i = 0; i < mesh.nodeCount(); ++i) {
-    if (mesh.X(0, i) < 1e-9) bc.prescribed.push_back({i, Eigen::Vector3d(3, 0, 0), {true, true, true}});
-    if (mesh.X(0, i) > 10 - 1e-9) face.push_back(i);
-  }
+  const WallScene w;
+  const TetMesh& mesh = w.mesh;
+  const FeModel& model = w.model;
+  const auto& bc = w.bc;
+  const auto& face = w.face;
+  const auto* wall = w.wall.get();
   DynamicRelaxationOptions o;
   o.tolerance = 1e-5;
-  o.contact = {wall.get(), face};
+  o.contact = {wall, face};
   Eigen::Matrix3Xd ud, un;
   ASSERT_TRUE(solveDynamicRelaxation(model, bc, ud, o).converged());
   NewtonOptions no;
-  no.contact = {wall.get(), face};
+  no.contact = {wall, face};
   const SolveReport rn = solveNewton(model, bc, un, no);
   ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
   const Eigen::Matrix3Xd x = mesh.X + un;

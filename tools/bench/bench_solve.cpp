@@ -2,7 +2,8 @@
 // cortex sinking 8 mm, base fixed) meshed at several sizes and solved by dynamic
 // relaxation. Prints a table (ns per tet per internal-force pass, passes to converge, wall
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
-// [--eigen-iterations N] (0: DR steps from the rigorous element bound only)
+// [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
+// (DR progress on stderr)
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -29,17 +30,19 @@ int main(int argc, char** argv) {
   std::vector<double> sizes{4, 3, 2};
   double tolerance = 0.01;
   int eigenIterations = DynamicRelaxationOptions{}.maxEigenIterations;
+  bool verbose = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) csv = argv[++i];
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
     else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
+    else if (a == "--verbose") verbose = true;
     else if (a == "--sizes" && i + 1 < argc) {
       sizes.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose]\n");
       return 2;
     }
   }
@@ -73,6 +76,7 @@ int main(int argc, char** argv) {
     DynamicRelaxationOptions o;
     o.tolerance = tolerance;
     o.maxEigenIterations = eigenIterations;
+    o.verbose = verbose;
     t = Clock::now();
     const SolveReport r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
     const double tSolve = since(t);

@@ -4,6 +4,7 @@ add_library(reg_mesh STATIC
   image_mesher.cpp
   rigid_surface_aabb.cpp
   surface_projection.cpp
+  harmonic_fill.cpp
   surface_io.cpp
   surface_mesher.cpp
   mesh_quality.cpp

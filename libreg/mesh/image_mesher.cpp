@@ -35,6 +35,23 @@ using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 using SizingField = CGAL::Mesh_constant_domain_field_3<Domain::R, Domain::Index>;
 
+// Per-label sizes, capped inside refinement balls (ball centres in CGAL's scaled index space).
+struct LocalSizing {
+  using FT = K::FT;  // MeshDomainField_3
+  using Point_3 = K::Point_3;
+  using Index = Domain::Index;
+  const SizingField* base;
+  std::vector<std::array<double, 5>> balls;  // centre x, y, z, radius², size
+  K::FT operator()(const K::Point_3& p, int dim, const Domain::Index& index) const {
+    double s = (*base)(p, dim, index);
+    for (const auto& b : balls) {
+      const double dx = p.x() - b[0], dy = p.y() - b[1], dz = p.z() - b[2];
+      if (dx * dx + dy * dy + dz * dz <= b[3]) s = std::min(s, b[4]);
+    }
+    return s;
+  }
+};
+
 // CGAL image in "scaled index space" of the bounding box of the kept labels (plus a
 // margin): point = spacing ⊙ (index − lo). Meshing there and mapping nodes through
 // origin + direction · (spacing ⊙ lo + p) afterwards keeps every angle (direction is
@@ -102,10 +119,14 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
     if (!(s > 0)) throw InputError("--label-size: size for label " + std::to_string(l) + " must be > 0");
   }
   if (!(opt.sizeMm > 0)) throw InputError("--size-mm must be > 0");
+  for (const auto& b : opt.refine)
+    if (!(b.radiusMm > 0) || !(b.sizeMm > 0) || !b.centreMm.allFinite())
+      throw InputError("refine: a refinement ball needs a finite centre, radius_mm > 0 and size_mm > 0");
   // Surface accuracy scales with the element size: a fixed small distance on a coarse mesh
   // forces tiny surface facets under big cells, and the sliver optimiser then stalls.
   double smallest = opt.sizeMm;
   for (const auto& [l, s] : opt.labelSizeMm) smallest = std::min(smallest, s);
+  // (Not the refinement balls' sizes: a global facet distance that small would refine everywhere.)
   const double facetDistance = opt.facetDistanceMm > 0 ? opt.facetDistanceMm : 0.15 * smallest;
 
   const CroppedImage cropped = toCgalImage(labels, keep, 4);
@@ -139,10 +160,18 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
         facetSize.set_size(fs, 2, domain.index_from_surface_patch_index(patch));
     }
   }
-  const Criteria criteria(P::facet_angle = opt.facetAngleDeg, P::facet_size = facetSize,
+  LocalSizing cellSizing{&cellSize, {}}, facetSizing{&facetSize, {}};
+  for (const auto& b : opt.refine) {
+    // LPS → scaled index space of the cropped image: p = Dᵀ(x − origin) − offset.
+    const Eigen::Vector3d c = labels.geometry.direction.transpose() * (b.centreMm - labels.geometry.origin) - cropped.offsetMm;
+    const std::array<double, 5> ball{c.x(), c.y(), c.z(), b.radiusMm * b.radiusMm, b.sizeMm};
+    cellSizing.balls.push_back(ball);
+    facetSizing.balls.push_back(ball);
+  }
+  const Criteria criteria(P::facet_angle = opt.facetAngleDeg, P::facet_size = facetSizing,
                           P::facet_distance = facetDistance,
                           P::cell_radius_edge_ratio = opt.cellRadiusEdgeRatio,
-                          P::cell_size = cellSize);
+                          P::cell_size = cellSizing);
 
   CGAL::get_default_random() = CGAL::Random(0);
   clock = Clock::now();

@@ -8,10 +8,18 @@
 
 namespace brainshift {
 
+/// A ball meshed finer than its labels' size (local refinement, e.g. around a craniotomy).
+struct RefinementBall {
+  Eigen::Vector3d centreMm = Eigen::Vector3d::Zero();  ///< LPS centre, mm
+  double radiusMm = 0;                                 ///< radius, mm
+  double sizeMm = 0;                                   ///< cell and facet size inside, mm (only ever refines)
+};
+
 /// Mesh_3 criteria and optimisation switches. Sizes in mm.
 struct ImageMeshOptions {
   double sizeMm = 3.0;                     ///< default cell size: upper bound on tet circumradius, also the facet size, mm
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding sizeMm (e.g. {2: 2.0} for ventricles)
+  std::vector<RefinementBall> refine;      ///< balls meshed at min(their size, the label's size)
   std::vector<Label> labels;               ///< labels to mesh; others are treated as outside. Empty: every non-zero label
   double facetDistanceMm = 0;              ///< bound on facet-centre distance to the label surface, mm; ≤ 0: auto = 0.15 × smallest size
   double facetAngleDeg = 25.0;             ///< lower bound on surface-triangle angles, degrees (≤ 30 for termination)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "core/atomic_write.h"
@@ -14,12 +15,15 @@
 #include "fem/boundary_conditions.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
+#include "fem/newton_solver.h"
 #include "image/image_io.h"
 #include "image/labelmap.h"
 #include "image/segmentation_io.h"
 #include "materials/bimodular.h"
 #include "mesh/image_mesher.h"
+#include "mesh/harmonic_fill.h"
 #include "mesh/mesh_io.h"
+#include "mesh/surface_io.h"
 #include "mesh/rigid_surface_aabb.h"
 #include "pipeline/output_staging.h"
 #include "pipeline/warp_job.h"
@@ -60,6 +64,35 @@ void writeJson(const nlohmann::json& j, const fs::path& path) {
   });
 }
 
+// The smallest ball holding the evidence's preop-side points (surface vertices, or preop
+// landmarks), grown by `marginMm`; nothing when the evidence has no points (node files).
+std::optional<RefinementBall> evidenceBall(const IntraopEvidence& ev, double marginMm, double sizeMm) {
+  std::vector<Eigen::Vector3d> pts;
+  if (!ev.surface.empty()) {
+    const TriangleSurface s = readSurface(ev.surface);
+    for (Eigen::Index i = 0; i < s.V.cols(); ++i) pts.push_back(s.V.col(i));
+  } else if (!ev.preopLandmarks.empty()) {
+    for (const auto& p : readPointList(ev.preopLandmarks).points) pts.push_back(p.lps);
+  }
+  if (pts.empty()) return std::nullopt;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) c += p;
+  c /= static_cast<double>(pts.size());
+  double r = 0;
+  for (const auto& p : pts) r = std::max(r, (p - c).norm());
+  return RefinementBall{c, r + marginMm, sizeMm};
+}
+
+const char* elementName(TetFormulation f) {
+  switch (f) {
+    case TetFormulation::Linear: return "linear";
+    case TetFormulation::NodalAveragedPressure: return "averaged-pressure";
+    case TetFormulation::Quadratic: return "quadratic";
+    case TetFormulation::QuadraticMeanDilatation: return "quadratic-mean-dilatation";
+  }
+  return "?";
+}
+
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", v);
@@ -80,12 +113,13 @@ std::string describe(const Material& m) {
 }
 
 nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
-                         int nodes, int tets) {
+                         int nodes, int tets, const RegistrationOptions& o) {
   nlohmann::json phases = nlohmann::json::object();
   for (const auto& p : s.timings) phases[p.name] = p.seconds;
   nlohmann::json j = {{"status", toString(s.status)},     {"converged", s.converged()},
-                      {"message", s.message},             {"solver", "dynamic-relaxation"},
-                      {"element", "averaged-pressure"},   {"iterations", s.iterations},
+                      {"message", s.message},
+                      {"solver", o.solver == RegistrationSolver::Newton ? "newton" : "dynamic-relaxation"},
+                      {"element", elementName(o.element)}, {"iterations", s.iterations},
                       {"error_estimate_mm", s.errorEstimate}, {"residual_uN", s.residual},
                       {"min_J", s.minJ},                  {"nodes", nodes},
                       {"tets", tets},                     {"evidence", loads.summary},
@@ -116,6 +150,11 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   const ScalarImage preop = readScalarImage(in.preopImage);
   const LabelImage labels = readLabelImage(in.preopLabels);
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
+  const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
+  for (Label l : opt.voidLabels)
+    if (!meshLabelsIn.count(l))
+      throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels");
+  if (opt.voidLabels.size() >= meshLabelsIn.size()) throw InputError("void labels: every meshed label is a void");
   LabelImage intraopLabels;
   const bool haveIntraopLabels = !in.intraopLabels.empty();
   if (haveIntraopLabels) intraopLabels = readLabelImage(in.intraopLabels);
@@ -129,6 +168,10 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   ImageMeshOptions mo;
   mo.sizeMm = opt.meshSizeMm;
   mo.labels = opt.meshLabels;
+  mo.labelSizeMm = opt.labelSizeMm;
+  mo.refine = opt.refine;
+  if (opt.evidenceRefineMm > 0)
+    if (const auto ball = evidenceBall(in.evidence, 15.0, opt.evidenceRefineMm)) mo.refine.push_back(*ball);
   const TetMesh mesh = meshLabelImage(labels, mo);
   stage("mesh", t);
   say(std::to_string(mesh.nodeCount()) + " nodes, " + std::to_string(mesh.tetCount()) + " tets");
@@ -159,29 +202,81 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     conditions.push_back(std::to_string(contact.nodes.size()) +
                          " exterior nodes in frictionless contact with the preop brain outline");
   }
-  std::vector<RegionMaterial> regions;
   std::set<int> meshLabelSet(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
+  // Voids: the mechanics runs on the solid tets only (node ids mapped both ways).
+  std::vector<int> fullOf;  // FE node → mesh node
+  std::vector<int> feOf(static_cast<std::size_t>(mesh.nodeCount()), -1);
+  TetMesh solid;
+  const bool voids = !opt.voidLabels.empty();
+  if (voids) {
+    std::vector<bool> keep(static_cast<std::size_t>(mesh.tetCount()));
+    for (int e = 0; e < mesh.tetCount(); ++e) keep[e] = !opt.voidLabels.count(static_cast<Label>(mesh.labels[e]));
+    solid = subMesh(mesh, keep, fullOf);
+    for (std::size_t i = 0; i < fullOf.size(); ++i) feOf[fullOf[i]] = static_cast<int>(i);
+    auto remap = [&](std::vector<int>& ids) {
+      std::vector<int> out;
+      for (int n : ids)
+        if (feOf[n] >= 0) out.push_back(feOf[n]);
+      ids.swap(out);
+    };
+    remap(bc.fixedNodes);
+    remap(contact.nodes);
+    std::vector<PrescribedDisplacement> kept;
+    for (auto p : bc.prescribed)
+      if (feOf[p.node] >= 0) p.node = feOf[p.node], kept.push_back(p);
+    if (kept.size() < bc.prescribed.size())
+      conditions.push_back(std::to_string(bc.prescribed.size() - kept.size()) +
+                           " driven nodes inside a void left undriven");
+    bc.prescribed.swap(kept);
+    std::string v;
+    for (Label l : opt.voidLabels) v += (v.empty() ? "" : ", ") + std::to_string(l);
+    conditions.push_back("label(s) " + v + " void: " + std::to_string(mesh.nodeCount() - solid.nodeCount()) +
+                         " inner nodes follow the walls by harmonic extension");
+  }
+  const TetMesh& feMesh = voids ? solid : mesh;
+  std::vector<RegionMaterial> regions;
   for (int l : meshLabelSet) {
+    if (opt.voidLabels.count(static_cast<Label>(l))) continue;
     const auto it = opt.materials.find(static_cast<Label>(l));
-    regions.push_back({l, it != opt.materials.end() ? it->second : Material(Bimodular{}), 1.0e-3});
+    regions.push_back({l, it != opt.materials.end() ? it->second : opt.parenchyma, 1.0e-3});
   }
   FeModelOptions fo;
-  fo.formulation = TetFormulation::NodalAveragedPressure;
-  const FeModel model(mesh, regions, fo);
+  fo.formulation = opt.element;
+  fo.threads = opt.threads;
+  const FeModel model(feMesh, regions, fo);
   stage("setup", t);
 
   // --- solve -----------------------------------------------------------------------
   t = Clock::now();
-  DynamicRelaxationOptions dro;
-  dro.tolerance = opt.toleranceMm;
-  dro.contact = contact;
-  Eigen::Matrix3Xd u;
-  outcome.solve = solveDynamicRelaxation(model, bc, u, dro);
+  Eigen::Matrix3Xd uFe;
+  if (opt.solver == RegistrationSolver::Newton) {
+    NewtonOptions no;
+    no.contact = contact;
+    no.verbose = opt.verbose;
+    outcome.solve = solveNewton(model, bc, uFe, no);
+  } else {
+    DynamicRelaxationOptions dro;
+    dro.tolerance = opt.toleranceMm;
+    dro.contact = contact;
+    outcome.solve = solveDynamicRelaxation(model, bc, uFe, dro);
+  }
+  // Vertex displacements of the whole mesh (quadratic: midside nodes dropped; voids filled).
+  Eigen::Matrix3Xd u = Eigen::Matrix3Xd::Zero(3, mesh.nodeCount());
+  if (voids) {
+    std::vector<bool> known(static_cast<std::size_t>(mesh.nodeCount()), false);
+    for (std::size_t i = 0; i < fullOf.size(); ++i) {
+      u.col(fullOf[i]) = uFe.col(static_cast<Eigen::Index>(i));
+      known[fullOf[i]] = true;
+    }
+    harmonicFill(mesh, known, u);
+  } else {
+    u = uFe.leftCols(mesh.nodeCount());
+  }
   stage("solve", t);
   say(outcome.solve.message);
 
   OutputStaging staging(outDir);
-  const nlohmann::json sj = solveJson(outcome.solve, loads, conditions, mesh.nodeCount(), mesh.tetCount());
+  const nlohmann::json sj = solveJson(outcome.solve, loads, conditions, model.nodeCount(), model.elementCount(), opt);
   writeJson(sj, staging.file("solve.json"));
   if (!outcome.solve.converged()) {
     // Only solve.json: nothing of an earlier run may remain beside it looking valid.
@@ -246,15 +341,25 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   rep.minJacobian = outcome.solve.minJ;
   for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
   rep.drivenNodes = loads.ids.size();
-  rep.modelled = std::to_string(mesh.tetCount()) + " averaged-pressure tets (" + num(opt.meshSizeMm) + " mm) of labels";
-  for (int l : meshLabelSet) rep.modelled += " " + std::to_string(l);
-  rep.modelled += ", " + describe(Bimodular{});
+  rep.modelled = std::to_string(model.elementCount()) + " " + elementName(opt.element) + " tets (" +
+                 num(opt.meshSizeMm) + " mm";
+  for (const auto& [l, sz] : opt.labelSizeMm) rep.modelled += ", label " + std::to_string(l) + " " + num(sz) + " mm";
+  for (const auto& b : mo.refine)
+    rep.modelled += ", " + num(b.sizeMm) + " mm within " + num(b.radiusMm) + " mm of (" + num(b.centreMm.x()) + ", " +
+                    num(b.centreMm.y()) + ", " + num(b.centreMm.z()) + ")";
+  rep.modelled += ") of labels";
+  for (int l : meshLabelSet)
+    if (!opt.voidLabels.count(static_cast<Label>(l))) rep.modelled += " " + std::to_string(l);
+  rep.modelled += ", " + describe(opt.parenchyma);
   for (const auto& [l, m] : opt.materials)
-    if (meshLabelSet.count(l)) rep.modelled += "; label " + std::to_string(l) + ": " + describe(m);
+    if (meshLabelSet.count(l) && !opt.voidLabels.count(l)) rep.modelled += "; label " + std::to_string(l) + ": " + describe(m);
+  for (Label l : opt.voidLabels) rep.modelled += "; label " + std::to_string(l) + ": void";
   rep.modelled += std::string(opt.skullContact ? ", frictionless skull contact" : "") +
                   (opt.fixedInferiorMm > 0 ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed" : "") +
-                  "; dynamic relaxation to " +
-                  num(opt.toleranceMm) + " mm (" + std::to_string(outcome.solve.iterations) + " steps)";
+                  (opt.solver == RegistrationSolver::Newton
+                       ? "; Newton (" + std::to_string(outcome.solve.iterations) + " iterations)"
+                       : "; dynamic relaxation to " + num(opt.toleranceMm) + " mm (" +
+                             std::to_string(outcome.solve.iterations) + " steps)");
 
   if (opt.figures) {
     Eigen::Vector3d centre = grid.indexToPhysical(Eigen::Vector3d(grid.size[0], grid.size[1], grid.size[2]) / 2);

@@ -4,14 +4,17 @@
 // report (DESIGN.md §2). Each stage is a library call; this chains and times them.
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core/image_grid.h"
+#include "fem/fe_model.h"
 #include "fem/solve_report.h"
 #include "materials/bimodular.h"
 #include "materials/material.h"
 #include "materials/neo_hookean.h"
+#include "mesh/image_mesher.h"
 #include "pipeline/intraop_evidence.h"
 #include "report/registration_report.h"
 #include "warp/resample.h"
@@ -27,15 +30,32 @@ struct RegistrationInputs {
   std::filesystem::path intraopImage;   ///< image whose grid the outputs use (optional; else intraopLabels', else the preop grid)
 };
 
+/// The solver a registration runs.
+enum class RegistrationSolver {
+  DynamicRelaxation,  ///< explicit, matrix-free, stopped by the displacement error bound toleranceMm
+  Newton              ///< consistent tangent, CHOLMOD; converged to round-off (the reference; slow)
+};
+
 /// Model and output choices; the defaults are the registration model of DESIGN.md §3.
 struct RegistrationOptions {
   double meshSizeMm = 4.0;                 ///< CGAL cell size, mm
+  std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding meshSizeMm, mm
+  std::vector<RefinementBall> refine;      ///< LPS balls meshed finer (local refinement)
+  double evidenceRefineMm = 0;             ///< > 0: cell size within the ball around the evidence (surface or landmarks) plus 15 mm, mm
+  TetFormulation element = TetFormulation::NodalAveragedPressure;  ///< element (Linear locks near ν = 0.5; Quadratic is the 10-node reference)
+  RegistrationSolver solver = RegistrationSolver::DynamicRelaxation;  ///< solver
+  int threads = 0;                         ///< element-loop threads (0: automatic)
   std::vector<Label> meshLabels{1, 2, 3, 4};  ///< labels meshed (the brain); others are outside
   std::map<Label, std::string> names{{1, "parenchyma"}, {2, "ventricles"}, {3, "tumour"}, {4, "brainstem"}};  ///< structure names
-  /// Material per label; labels not listed are bi-modular (E 1800/900 Pa, ν 0.49). Defaults
+  /// Material per label; labels not listed get `parenchyma`. Defaults
   /// (DESIGN.md §6 literature values): tumour 3× stiffer, ventricles soft and compressible.
   std::map<Label, Material> materials{{2, NeoHookean::fromYoungPoisson(100.0, 0.1)},
                                       {3, Bimodular::fromYoungPoisson(3 * 1800.0, 3 * 900.0, 0.49)}};
+  Material parenchyma = Bimodular{};       ///< material of meshed labels not in `materials` (bi-modular E 1800/900 Pa, ν 0.49)
+  /// Meshed labels left out of the mechanics (fluid-filled cavities, e.g. ventricles as
+  /// voids): their walls move freely, and their inner nodes follow the walls by harmonic
+  /// extension so that the warp stays defined inside them.
+  std::set<Label> voidLabels;
   Label fixedLabel = 4;                    ///< label whose inferior end is fixed (brainstem); absent: the mesh's inferior end
   double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm; 0: none (the evidence and the skull alone hold the brain)
   bool skullContact = true;                ///< undriven exterior nodes slide frictionlessly inside the preop brain outline

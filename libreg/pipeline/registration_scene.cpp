@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "pipeline/json_reader.h"
+#include "pipeline/scene_parts.h"
 
 namespace brainshift {
 
@@ -76,6 +77,48 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     if (!(o.toleranceMm > 0)) m.fail("tolerance_mm", "must be > 0");
     o.evidence.maxProjectionMm = m.number("max_projection_mm", o.evidence.maxProjectionMm);
     if (!(o.evidence.maxProjectionMm > 0)) m.fail("max_projection_mm", "must be > 0");
+    o.labelSizeMm = parseLabelSizes(m, "label_size_mm");
+    o.refine = parseRefinement(m, "refine");
+    o.evidenceRefineMm = m.number("refine_evidence_mm", 0.0);
+    if (!(o.evidenceRefineMm >= 0)) m.fail("refine_evidence_mm", "must be ≥ 0 (0: no refinement)");
+    const std::string element = m.string("element", "averaged-pressure");
+    if (element == "averaged-pressure") o.element = TetFormulation::NodalAveragedPressure;
+    else if (element == "linear") o.element = TetFormulation::Linear;
+    else if (element == "quadratic") o.element = TetFormulation::Quadratic;
+    else m.fail("element", "'averaged-pressure', 'linear' or 'quadratic', not '" + element + "'");
+    const std::string solver = m.string("solver", "dynamic-relaxation");
+    if (solver == "dynamic-relaxation") o.solver = RegistrationSolver::DynamicRelaxation;
+    else if (solver == "newton") o.solver = RegistrationSolver::Newton;
+    else m.fail("solver", "'dynamic-relaxation' or 'newton', not '" + solver + "'");
+    if (m.has("materials")) {
+      // Replaces the default per-label materials; unlisted labels get the parenchyma's.
+      const auto& mats = m.value("materials");
+      if (!mats.is_array()) m.fail("materials", "expected an array");
+      o.materials.clear();
+      for (std::size_t i = 0; i < mats.size(); ++i) {
+        const std::string where = m.path("materials") + "[" + std::to_string(i) + "]";
+        const SceneMaterial sm = parseSceneMaterial(mats[i], where);
+        for (int l : sm.labels) {
+          if (l <= 0 || l > 65535) throw InputError(where + ".labels: label values are 1..65535");
+          if (!o.materials.emplace(static_cast<Label>(l), sm.material).second)
+            throw InputError(where + ".labels: label " + std::to_string(l) + " already has a material");
+        }
+      }
+    }
+    if (m.has("parenchyma")) {
+      nlohmann::json pj = m.value("parenchyma");
+      if (!pj.is_object()) m.fail("parenchyma", "expected a material object");
+      if (pj.contains("labels")) m.fail("parenchyma", "takes no 'labels' (it applies to every label without a material)");
+      pj["labels"] = {0};
+      o.parenchyma = parseSceneMaterial(pj, m.path("parenchyma")).material;
+    }
+    if (m.has("void_labels")) {
+      o.voidLabels.clear();
+      for (int l : m.integers("void_labels")) {
+        if (l <= 0 || l > 65535) m.fail("void_labels", "label values are 1..65535");
+        o.voidLabels.insert(static_cast<Label>(l));
+      }
+    }
     m.done();
   }
   if (top.has("warp")) {

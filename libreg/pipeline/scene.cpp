@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "materials/parameter_check.h"
 #include "pipeline/json_reader.h"
+#include "pipeline/scene_parts.h"
 
 namespace brainshift {
 namespace {
@@ -40,59 +41,6 @@ Material makeMaterial(const std::string& where, Make make) {
 double kappaFromShear(const char* model, double mu, double nu) {
   detail::requirePoisson(model, nu);
   return detail::bulkModulus(2 * mu * (1 + nu), nu);
-}
-
-SceneMaterial parseMaterial(const nlohmann::json& j, const std::string& where) {
-  JsonObject o(j, where);
-  SceneMaterial m;
-  m.labels = o.integers("labels");
-  if (m.labels.empty()) o.fail("labels", "at least one label");
-  m.densityKgM3 = o.number("density_kg_m3", 1000.0);
-  if (!(m.densityKgM3 > 0)) o.fail("density_kg_m3", "must be > 0");
-  const std::string model = o.string("model");
-  if (model == "neo-hookean") {
-    const double E = o.number("E_Pa"), nu = o.number("nu");
-    m.material = makeMaterial(where, [&] { return NeoHookean::fromYoungPoisson(E, nu); });
-  } else if (model == "linear-elastic") {
-    const double E = o.number("E_Pa"), nu = o.number("nu");
-    m.material = makeMaterial(where, [&] { return LinearElastic::fromYoungPoisson(E, nu); });
-  } else if (model == "bimodular") {
-    const double Ec = o.number("E_compression_Pa", 1800.0), Et = o.number("E_extension_Pa", 900.0);
-    const double nu = o.number("nu", 0.49);
-    m.material = makeMaterial(where, [&] { return Bimodular::fromYoungPoisson(Ec, Et, nu); });
-  } else if (model == "ogden") {
-    const double nu = o.number("nu", 0.49);
-    if (o.has("E_Pa")) {
-      const double E = o.number("E_Pa"), alpha = o.number("alpha", -4.7);
-      m.material = makeMaterial(where, [&] { return Ogden::fromYoungPoisson(E, alpha, nu); });
-    } else {
-      const auto mu = o.numbers("mu_Pa"), alpha = o.numbers("alpha");
-      if (mu.size() != alpha.size()) o.fail("alpha", "needs one exponent per mu_Pa term");
-      std::vector<OgdenTerm> terms;
-      double mu0 = 0;
-      for (std::size_t p = 0; p < mu.size(); ++p) terms.push_back({mu[p], alpha[p]}), mu0 += mu[p];
-      m.material = makeMaterial(where, [&] { return Ogden(terms, kappaFromShear("Ogden", mu0, nu)); });
-    }
-  } else if (model == "ogden-viscoelastic") {
-    const double nu = o.number("nu", 0.49);
-    const OgdenViscoelastic seed;  // defaults: the seed's Table 1
-    const double mu0 = o.number("mu0_Pa", seed.elastic.terms[0].mu);
-    const double alpha = o.number("alpha", seed.elastic.terms[0].alpha);
-    std::vector<double> g{0.450, 0.365}, tau{0.5, 50.0};
-    if (o.has("g")) g = o.numbers("g");
-    if (o.has("tau_s")) tau = o.numbers("tau_s");
-    if (g.size() != tau.size()) o.fail("tau_s", "needs one time constant per g term");
-    std::vector<PronyTerm> prony;
-    for (std::size_t k = 0; k < g.size(); ++k) prony.push_back({g[k], tau[k]});
-    m.material = makeMaterial(where, [&] {
-      return OgdenViscoelastic(Ogden({{mu0, alpha}}, kappaFromShear("Ogden viscoelastic", mu0, nu)), prony);
-    });
-  } else {
-    o.fail("model", "unknown model '" + model +
-                        "' (neo-hookean, ogden, ogden-viscoelastic, bimodular, linear-elastic)");
-  }
-  o.done();
-  return m;
 }
 
 NodeSelector parseSelector(const nlohmann::json& j, const std::string& where, const fs::path& base) {
@@ -191,6 +139,98 @@ SceneBoundaryCondition parseCondition(const nlohmann::json& j, const std::string
 
 }  // namespace
 
+SceneMaterial parseSceneMaterial(const nlohmann::json& j, const std::string& where) {
+  JsonObject o(j, where);
+  SceneMaterial m;
+  m.labels = o.integers("labels");
+  if (m.labels.empty()) o.fail("labels", "at least one label");
+  m.densityKgM3 = o.number("density_kg_m3", 1000.0);
+  if (!(m.densityKgM3 > 0)) o.fail("density_kg_m3", "must be > 0");
+  const std::string model = o.string("model");
+  if (model == "neo-hookean") {
+    const double E = o.number("E_Pa"), nu = o.number("nu");
+    m.material = makeMaterial(where, [&] { return NeoHookean::fromYoungPoisson(E, nu); });
+  } else if (model == "linear-elastic") {
+    const double E = o.number("E_Pa"), nu = o.number("nu");
+    m.material = makeMaterial(where, [&] { return LinearElastic::fromYoungPoisson(E, nu); });
+  } else if (model == "bimodular") {
+    const double Ec = o.number("E_compression_Pa", 1800.0), Et = o.number("E_extension_Pa", 900.0);
+    const double nu = o.number("nu", 0.49);
+    m.material = makeMaterial(where, [&] { return Bimodular::fromYoungPoisson(Ec, Et, nu); });
+  } else if (model == "ogden") {
+    const double nu = o.number("nu", 0.49);
+    if (o.has("E_Pa")) {
+      const double E = o.number("E_Pa"), alpha = o.number("alpha", -4.7);
+      m.material = makeMaterial(where, [&] { return Ogden::fromYoungPoisson(E, alpha, nu); });
+    } else {
+      const auto mu = o.numbers("mu_Pa"), alpha = o.numbers("alpha");
+      if (mu.size() != alpha.size()) o.fail("alpha", "needs one exponent per mu_Pa term");
+      std::vector<OgdenTerm> terms;
+      double mu0 = 0;
+      for (std::size_t p = 0; p < mu.size(); ++p) terms.push_back({mu[p], alpha[p]}), mu0 += mu[p];
+      m.material = makeMaterial(where, [&] { return Ogden(terms, kappaFromShear("Ogden", mu0, nu)); });
+    }
+  } else if (model == "ogden-viscoelastic") {
+    const double nu = o.number("nu", 0.49);
+    const OgdenViscoelastic seed;  // defaults: the seed's Table 1
+    const double mu0 = o.number("mu0_Pa", seed.elastic.terms[0].mu);
+    const double alpha = o.number("alpha", seed.elastic.terms[0].alpha);
+    std::vector<double> g{0.450, 0.365}, tau{0.5, 50.0};
+    if (o.has("g")) g = o.numbers("g");
+    if (o.has("tau_s")) tau = o.numbers("tau_s");
+    if (g.size() != tau.size()) o.fail("tau_s", "needs one time constant per g term");
+    std::vector<PronyTerm> prony;
+    for (std::size_t k = 0; k < g.size(); ++k) prony.push_back({g[k], tau[k]});
+    m.material = makeMaterial(where, [&] {
+      return OgdenViscoelastic(Ogden({{mu0, alpha}}, kappaFromShear("Ogden viscoelastic", mu0, nu)), prony);
+    });
+  } else {
+    o.fail("model", "unknown model '" + model +
+                        "' (neo-hookean, ogden, ogden-viscoelastic, bimodular, linear-elastic)");
+  }
+  o.done();
+  return m;
+}
+
+std::map<Label, double> parseLabelSizes(JsonObject& o, const std::string& key) {
+  std::map<Label, double> out;
+  if (!o.has(key)) return out;
+  const auto& sizes = o.value(key);
+  if (!sizes.is_object()) o.fail(key, "expected {\"label\": size_mm, ...}");
+  for (const auto& [k, v] : sizes.items()) {
+    if (!v.is_number() || !(v.get<double>() > 0)) o.fail(key + "." + k, "expected a size > 0");
+    int l = 0;
+    try {
+      l = std::stoi(k);
+    } catch (const std::exception&) {
+      o.fail(key + "." + k, "expected a label number as key");
+    }
+    if (l <= 0 || l > 65535) o.fail(key + "." + k, "label values are 1..65535");
+    out[static_cast<Label>(l)] = v.get<double>();
+  }
+  return out;
+}
+
+std::vector<RefinementBall> parseRefinement(JsonObject& o, const std::string& key) {
+  std::vector<RefinementBall> out;
+  if (!o.has(key)) return out;
+  const auto& balls = o.value(key);
+  if (!balls.is_array()) o.fail(key, "expected an array of {centre_lps_mm, radius_mm, size_mm}");
+  for (std::size_t i = 0; i < balls.size(); ++i) {
+    JsonObject b(balls[i], o.path(key) + "[" + std::to_string(i) + "]");
+    RefinementBall r;
+    r.centreMm = b.vector3("centre_lps_mm");
+    r.radiusMm = b.number("radius_mm");
+    if (!(r.radiusMm > 0)) b.fail("radius_mm", "must be > 0");
+    r.sizeMm = b.number("size_mm");
+    if (!(r.sizeMm > 0)) b.fail("size_mm", "must be > 0");
+    b.done();
+    out.push_back(r);
+  }
+  return out;
+}
+
+
 Scene parseScene(const std::string& text, const fs::path& source) {
   nlohmann::json j;
   try {
@@ -216,18 +256,8 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (!(m.sizeMm > 0)) mesh.fail("size_mm", "must be > 0");
     if (mesh.has("labels"))
       for (int l : mesh.integers("labels")) m.labels.push_back(static_cast<Label>(l));
-    if (mesh.has("label_size_mm")) {
-      const auto& sizes = mesh.value("label_size_mm");
-      if (!sizes.is_object()) mesh.fail("label_size_mm", "expected {\"label\": size_mm, ...}");
-      for (const auto& [k, v] : sizes.items()) {
-        if (!v.is_number() || !(v.get<double>() > 0)) mesh.fail("label_size_mm." + k, "expected a size > 0");
-        try {
-          m.labelSizeMm[static_cast<Label>(std::stoi(k))] = v.get<double>();
-        } catch (const std::exception&) {
-          mesh.fail("label_size_mm." + k, "expected a label number as key");
-        }
-      }
-    }
+    m.labelSizeMm = parseLabelSizes(mesh, "label_size_mm");
+    m.refine = parseRefinement(mesh, "refine");
   }
   mesh.done();
 
@@ -236,7 +266,7 @@ Scene parseScene(const std::string& text, const fs::path& source) {
   std::set<int> seen;
   for (std::size_t i = 0; i < mats.size(); ++i) {
     const std::string where = top.path("materials") + "[" + std::to_string(i) + "]";
-    s.materials.push_back(parseMaterial(mats[i], where));
+    s.materials.push_back(parseSceneMaterial(mats[i], where));
     for (int l : s.materials.back().labels)
       if (!seen.insert(l).second) throw InputError(where + ".labels: label " + std::to_string(l) + " already has a material");
   }

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "mesh/image_mesher.h"
@@ -96,4 +97,36 @@ TEST(ImageMesher, SameInputGivesTheSameMesh) {
   const TetMesh a = meshLabelImage(img, o), b = meshLabelImage(img, o);
   EXPECT_EQ(a.tets, b.tets);
   EXPECT_EQ(a.X, b.X);
+}
+
+TEST(ImageMesher, RefinementBallMeshesFinerInsideOnly) {
+  const Eigen::Vector3d centre(-40.0, 25.0, 60.0);
+  const LabelImage img = balls(Eigen::Matrix3d::Identity(), centre);
+  ImageMeshOptions o;
+  o.sizeMm = 4.0;
+  const TetMesh coarse = meshLabelImage(img, o);
+  const Eigen::Vector3d ballCentre = centre + Eigen::Vector3d(7, 0, 0);
+  o.refine.push_back({ballCentre, 4.0, 1.2});
+  const TetMesh fine = meshLabelImage(img, o);
+  // Mean tet volume inside the ball / outside it (tets by centroid).
+  auto meanVolumes = [&](const TetMesh& m) {
+    double vin = 0, vout = 0;
+    int nin = 0, nout = 0;
+    for (int t = 0; t < m.tetCount(); ++t) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int a = 0; a < 4; ++a) c += m.X.col(m.tets(a, t)) / 4;
+      if ((c - ballCentre).norm() < 3.0) vin += tetVolume(m, t), ++nin;
+      else if ((c - ballCentre).norm() > 8.0) vout += tetVolume(m, t), ++nout;
+    }
+    return std::make_pair(nin ? vin / nin : 0.0, vout / nout);
+  };
+  const auto [coarseIn, coarseOut] = meanVolumes(coarse);
+  const auto [fineIn, fineOut] = meanVolumes(fine);
+  std::printf("  mean tet volume in / outside the ball: coarse %.2f / %.2f, refined %.2f / %.2f mm^3\n", coarseIn,
+              coarseOut, fineIn, fineOut);
+  EXPECT_LT(fineIn, 0.25 * coarseIn);       // (1.2/4)³ ≈ 0.03 ideally; grading softens it
+  EXPECT_NEAR(fineOut / coarseOut, 1.0, 0.35);  // far from the ball the mesh stays coarse
+  EXPECT_GT(fine.tetCount(), coarse.tetCount());
+  o.refine.back().radiusMm = 0;
+  EXPECT_THROW(meshLabelImage(img, o), InputError);
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/node_selection.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "phantom_writer.h"
@@ -222,4 +223,107 @@ TEST(RegistrationScene, UnknownKeysAndMissingFilesAreNamed) {
   expectError("{" + preop + ", \"intraop\": {\"node_displacements\": \"" + (phantomCase() / "case.json").string() +
                   "\"}, \"model\": {\"tolerance_mm\": -1}}",
               "model.tolerance_mm");
+}
+
+// Every model choice reproduces a rigid translation of the brain surface (zero strain is
+// the exact solution for any material, element and solver): the interior structures'
+// centres of gravity move by exactly t. Voids: the ventricles' inner nodes are filled.
+class RegisterModels : public ::testing::TestWithParam<int> {};
+
+TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
+  const fs::path out = fs::temp_directory_path() / ("brainshift_register_models_" + std::to_string(::getpid()) + "_" +
+                                                    std::to_string(GetParam()));
+  fs::remove_all(out);
+  RegistrationOptions o = coarse();
+  o.skullContact = false;
+  o.figures = false;
+  o.fixedInferiorMm = 0;
+  switch (GetParam()) {
+    case 0: o.voidLabels = {2}; break;
+    case 1:  // Newton on plain tets (its averaged-pressure tangent is minutes here: bench_solve)
+      o.solver = RegistrationSolver::Newton;
+      o.element = TetFormulation::Linear;
+      o.parenchyma = NeoHookean::fromYoungPoisson(1000, 0.45);
+      o.materials.clear();
+      break;
+    case 2: o.element = TetFormulation::Quadratic; break;
+    case 3: o.element = TetFormulation::Linear; o.parenchyma = NeoHookean::fromYoungPoisson(1000, 0.45); break;
+  }
+  const Eigen::Vector3d t(2.0, -4.0, 6.0);  // whole voxels (2 mm)
+  ImageMeshOptions mo;
+  mo.sizeMm = o.meshSizeMm;
+  mo.labels = o.meshLabels;
+  const TetMesh mesh = meshLabelImage(readLabelImage(inputs().preopLabels), mo);
+  const fs::path nodes = out.string() + "_nodes.txt";
+  {
+    std::ofstream f(nodes);
+    for (int i : exteriorNodes(mesh)) f << i << " " << t.x() << " " << t.y() << " " << t.z() << "\n";
+  }
+  RegistrationInputs in = inputs();
+  in.evidence.nodeDisplacements = nodes;
+  const RegistrationOutcome r = runRegistration(in, o, out);
+  ASSERT_TRUE(r.solve.converged()) << r.solve.message;
+  int checked = 0;
+  for (const auto& s : r.report.structures)
+    if (s.name == "tumour" || s.name == "ventricles") {
+      ++checked;
+      EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
+    }
+  EXPECT_EQ(checked, 2);
+  // The report says what was modelled.
+  const std::string m = r.report.modelled;
+  if (GetParam() == 0) EXPECT_NE(m.find("label 2: void"), std::string::npos) << m;
+  if (GetParam() == 1) EXPECT_NE(m.find("Newton"), std::string::npos) << m;
+  if (GetParam() == 2) EXPECT_NE(m.find("quadratic tets"), std::string::npos) << m;
+  if (GetParam() == 3) EXPECT_NE(m.find("linear tets"), std::string::npos) << m;
+}
+
+INSTANTIATE_TEST_SUITE_P(VoidNewtonQuadraticLinear, RegisterModels, ::testing::Values(0, 1, 2, 3));
+
+TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
+  const fs::path dir = fs::temp_directory_path() / ("brainshift_registration_scene_model_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string head = "{\"preop\": {\"image\": \"" + (phantomCase() / "preop_t1.nrrd").string() +
+                           "\", \"labels\": \"" + (phantomCase() / "preop_labels.nrrd").string() +
+                           "\"}, \"intraop\": {\"node_displacements\": \"" + (phantomCase() / "case.json").string() +
+                           "\"}, \"model\": {";
+  auto parse = [&](const std::string& model) {
+    std::ofstream(dir / "s.json") << head << model << "}}";
+    return readRegistrationScene(dir / "s.json").options;
+  };
+  const RegistrationOptions o = parse(
+      "\"element\": \"quadratic\", \"solver\": \"newton\", \"void_labels\": [2], \"refine_evidence_mm\": 2,"
+      "\"label_size_mm\": {\"3\": 2.5}, \"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": 20, \"size_mm\": 2}],"
+      "\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 9000, \"nu\": 0.45}],"
+      "\"parenchyma\": {\"model\": \"ogden\", \"E_Pa\": 1200, \"alpha\": -4.7}");
+  EXPECT_EQ(o.element, TetFormulation::Quadratic);
+  EXPECT_EQ(o.solver, RegistrationSolver::Newton);
+  EXPECT_EQ(o.voidLabels, std::set<Label>{2});
+  EXPECT_EQ(o.evidenceRefineMm, 2.0);
+  EXPECT_EQ(o.labelSizeMm.at(3), 2.5);
+  ASSERT_EQ(o.refine.size(), 1u);
+  EXPECT_EQ(o.refine[0].centreMm, Eigen::Vector3d(1, 2, 3));
+  ASSERT_EQ(o.materials.size(), 1u);  // replaces the defaults
+  EXPECT_TRUE(std::holds_alternative<NeoHookean>(o.materials.at(3)));
+  EXPECT_TRUE(std::holds_alternative<Ogden>(o.parenchyma));
+  auto expectError = [&](const std::string& model, const std::string& needle) {
+    try {
+      parse(model);
+      FAIL() << "expected InputError for " << model;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectError("\"element\": \"p2\"", "model.element");
+  expectError("\"solver\": \"cg\"", "model.solver");
+  expectError("\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 900, \"nu\": 0.5}]", "materials[0]");
+  expectError("\"parenchyma\": {\"model\": \"bimodular\", \"labels\": [1]}", "model.parenchyma");
+  expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");
+  // A void label must be meshed: checked when the job runs.
+  RegistrationOptions bad = coarse();
+  bad.voidLabels = {7};
+  RegistrationInputs in = inputs();
+  in.evidence.nodeDisplacements = phantomCase() / "case.json";
+  EXPECT_THROW(runRegistration(in, bad, dir / "out"), InputError);
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }

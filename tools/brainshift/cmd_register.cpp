@@ -80,7 +80,8 @@ void addRegisterCommand(CLI::App& app) {
     std::string scene, out;
     RegistrationInputs in;
     RegistrationOptions o;
-    std::string interpolation = "linear";
+    std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation";
+    std::vector<int> voidLabels;
     bool quiet = false, noFigures = false, noContact = false, xml = false;
     double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
     CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr;
@@ -105,6 +106,10 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--fixed-inferior-mm", a->o.fixedInferiorMm, "fix the brainstem's exterior nodes this far above its lowest point, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
   a->tumourGiven = c->add_option("--tumour-stiffness", a->tumourStiffness, "tumour: bi-modular with the parenchyma's moduli × this")->check(CLI::PositiveNumber)->capture_default_str();
   a->ventricleGiven = c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: bi-modular like the parenchyma")->check(CLI::NonNegativeNumber)->capture_default_str();
+  c->add_option("--element", a->element, "element: averaged-pressure | linear | quadratic")->check(CLI::IsMember({"averaged-pressure", "linear", "quadratic"}))->capture_default_str();
+  c->add_option("--solver", a->solver, "solver: dynamic-relaxation | newton")->check(CLI::IsMember({"dynamic-relaxation", "newton"}))->capture_default_str();
+  c->add_option("--void-labels", a->voidLabels, "labels meshed but left out of the mechanics (fluid cavities), e.g. 2");
+  c->add_option("--refine-evidence-mm", a->o.evidenceRefineMm, "mesh this fine within 15 mm of the evidence, mm (0: off)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
   c->callback([a] {
@@ -127,6 +132,14 @@ void addRegisterCommand(CLI::App& app) {
       o.interpolation = a->interpolation == "bspline" ? Interpolation::BSpline : Interpolation::Linear;
       o.skullContact = !a->noContact;
       o.figures = !a->noFigures;
+      o.element = a->element == "linear"      ? TetFormulation::Linear
+                  : a->element == "quadratic" ? TetFormulation::Quadratic
+                                              : TetFormulation::NodalAveragedPressure;
+      o.solver = a->solver == "newton" ? RegistrationSolver::Newton : RegistrationSolver::DynamicRelaxation;
+      for (int l : a->voidLabels) {
+        if (l <= 0 || l > 65535) throw CLI::ValidationError("--void-labels", "label values are 1..65535");
+        o.voidLabels.insert(static_cast<Label>(l));
+      }
       // Only flags actually given replace the library's default materials.
       if (a->tumourGiven->count())
         o.materials[3] = Bimodular::fromYoungPoisson(1800 * a->tumourStiffness, 900 * a->tumourStiffness, 0.49);

@@ -4,7 +4,8 @@ add_executable(brainshift
   brainshift/cmd_mesh.cpp
   brainshift/cmd_solve.cpp
   brainshift/cmd_register.cpp
-  brainshift/cmd_stages.cpp)
+  brainshift/cmd_stages.cpp
+  brainshift/progress_bar.cpp)
 target_compile_definitions(brainshift PRIVATE BRAINSHIFT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brainshift PRIVATE reg_phantom_io reg_intraop reg_image reg_mesh reg_pipeline CLI11::CLI11
   nlohmann_json::nlohmann_json)

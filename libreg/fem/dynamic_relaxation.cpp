@@ -151,6 +151,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   std::vector<double> history(static_cast<std::size_t>(Wn) + 1, 0.0);
   long relaxSteps = 0;
   double err = INFINITY, prevMaxDu = 0;
+  double firstBound = 0;  // first finite error bound after the ramp (progress only)
   const auto tLoop = Clock::now();
   double tLoadEnd = 0, tCheck = 0;
   SolveStatus status = SolveStatus::MaxIterations;
@@ -310,6 +311,15 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
     } else if (interval > 0 && n > 0 && n % interval == 0) {
       checkpoint = u;
       checkpointStep = n + 1;
+    }
+    if (opt.progress && n % 50 == 0) {
+      double f = 0.3 * std::min(1.0, static_cast<double>(n) / loadSteps);
+      if (!ramping && std::isfinite(err) && err > 0) {
+        if (!(firstBound > 0)) firstBound = err;
+        const double span = std::log(firstBound / (opt.tolerance / opt.safetyFactor));
+        f = 0.3 + 0.7 * std::clamp(span > 0 ? std::log(firstBound / err) / span : 1.0, 0.0, 1.0);
+      }
+      opt.progress(f);
     }
     if (opt.verbose && opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0)
       std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN\n", n, maxDu,

@@ -3,6 +3,7 @@
 // f_int(u) = f_ext: explicit central differences with fictitious (scaled) masses and
 // damping tuned to the estimated lowest frequency, stopped by an error bound.
 #include <Eigen/Core>
+#include <functional>
 
 #include "fem/boundary_conditions.h"
 #include "fem/contact.h"
@@ -23,6 +24,9 @@ struct DynamicRelaxationOptions {
   int maxEigenIterations = 20;  ///< power iterations estimating λmax(M⁻¹K) (0: use the rigorous element bound, 1)
   double maxEigenSafety = 1.3;  ///< step from safety × the estimate (≤ the bound); on instability it backs off to the bound
   bool verbose = false;       ///< progress on stderr
+  /// Called every 50 steps with the estimated fraction done: the load ramp is the first
+  /// 30 %, then log(bound₀/bound)/log(bound₀/tolerance) of the rest (for progress bars).
+  std::function<void(double fraction)> progress;
   ContactConstraint contact;  ///< frictionless contact with a rigid surface (none when contact.surface is null)
 };
 

@@ -137,7 +137,12 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   RegistrationReport& rep = outcome.report;
   auto stage = [&](const char* name, Clock::time_point t0) {
     rep.timings.push_back({name, since(t0)});
+    if (opt.progress) opt.progress(name, 1.0);
     if (opt.verbose) std::fprintf(stderr, "[register] %-8s %7.2f s\n", name, rep.timings.back().seconds);
+  };
+  auto begin = [&](const char* name) {
+    if (opt.progress) opt.progress(name, 0.0);
+    return Clock::now();
   };
   auto say = [&](const std::string& s) {
     if (opt.verbose) std::fprintf(stderr, "[register] %s\n", s.c_str());
@@ -146,7 +151,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   if (in.preopLabels.empty()) throw InputError("--labels: the preop labelmap is required");
 
   // --- read ------------------------------------------------------------------------
-  auto t = Clock::now();
+  auto t = begin("read");
   const ScalarImage preop = readScalarImage(in.preopImage);
   const LabelImage labels = readLabelImage(in.preopLabels);
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
@@ -164,7 +169,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   stage("read", t);
 
   // --- mesh ------------------------------------------------------------------------
-  t = Clock::now();
+  t = begin("mesh");
   ImageMeshOptions mo;
   mo.sizeMm = opt.meshSizeMm;
   mo.labels = opt.meshLabels;
@@ -177,7 +182,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   say(std::to_string(mesh.nodeCount()) + " nodes, " + std::to_string(mesh.tetCount()) + " tets");
 
   // --- loads -----------------------------------------------------------------------
-  t = Clock::now();
+  t = begin("setup");
   const EvidenceLoads loads = evidenceLoads(in.evidence, mesh, opt.evidence);
   for (const auto& s : loads.summary) say(s);
   const std::set<int> driven(loads.ids.begin(), loads.ids.end());
@@ -247,7 +252,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   stage("setup", t);
 
   // --- solve -----------------------------------------------------------------------
-  t = Clock::now();
+  t = begin("solve");
   Eigen::Matrix3Xd uFe;
   if (opt.solver == RegistrationSolver::Newton) {
     NewtonOptions no;
@@ -258,6 +263,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     DynamicRelaxationOptions dro;
     dro.tolerance = opt.toleranceMm;
     dro.contact = contact;
+    if (opt.progress) dro.progress = [&](double f) { opt.progress("solve", f); };
     outcome.solve = solveDynamicRelaxation(model, bc, uFe, dro);
   }
   // Vertex displacements of the whole mesh (quadratic: midside nodes dropped; voids filled).
@@ -291,7 +297,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   }
 
   // --- warp ------------------------------------------------------------------------
-  t = Clock::now();
+  t = begin("warp");
   const WarpResult w = warpStage(mesh, u, grid, preop, &labels, opt.interpolation);
   const DisplacementImage& field = w.field;
   const ScalarImage& warped = w.warped;
@@ -299,7 +305,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   stage("warp", t);
 
   // --- outputs ---------------------------------------------------------------------
-  t = Clock::now();
+  t = begin("write");
   const std::vector<SegmentInfo> segments = segmentInfos(opt.meshLabels, opt.names);
   writeWarpOutputs(w, segments, staging);
   MeshFields mf;
@@ -311,7 +317,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   stage("write", t);
 
   // --- report ----------------------------------------------------------------------
-  t = Clock::now();
+  t = begin("report");
   rep.caseName = "brainshift registration of " + in.preopImage.filename().string();
   std::vector<StructureSpec> specs;
   for (const auto& s : segments) specs.push_back({s.value, s.name});

@@ -3,6 +3,7 @@
 // contact, brainstem end fixed) → dense resampling field → warped preop T1 and labels →
 // report (DESIGN.md §2). Each stage is a library call; this chains and times them.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -65,6 +66,9 @@ struct RegistrationOptions {
   Label figureLabel = 3;                   ///< sections of the figures pass through this label's COG (tumour); absent: the brain's
   bool figures = true;                     ///< write PNG figures
   bool verbose = false;                    ///< progress on stderr
+  /// Stage progress for progress bars: (stage, 0) when it starts, fractions in between
+  /// (solve), (stage, 1) when it ends. Stages: read, mesh, setup, solve, warp, write, report.
+  std::function<void(const std::string& stage, double fraction)> progress;
 };
 
 /// What a registration did.

@@ -261,6 +261,8 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
   }
   RegistrationInputs in = inputs();
   in.evidence.nodeDisplacements = nodes;
+  std::vector<std::pair<std::string, double>> progress;  // (stage, fraction) as reported
+  o.progress = [&](const std::string& stage, double f) { progress.emplace_back(stage, f); };
   const RegistrationOutcome r = runRegistration(in, o, out);
   ASSERT_TRUE(r.solve.converged()) << r.solve.message;
   int checked = 0;
@@ -270,6 +272,19 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
       EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
     }
   EXPECT_EQ(checked, 2);
+  // Progress: every stage in order, each from 0 to 1, fractions never decreasing.
+  std::vector<std::string> stages;
+  for (std::size_t k = 0; k < progress.size(); ++k) {
+    if (stages.empty() || stages.back() != progress[k].first) {
+      stages.push_back(progress[k].first);
+      EXPECT_EQ(progress[k].second, 0.0) << progress[k].first;
+    } else {
+      EXPECT_GE(progress[k].second, progress[k - 1].second) << progress[k].first;
+    }
+    if (k + 1 == progress.size() || progress[k + 1].first != progress[k].first)
+      EXPECT_EQ(progress[k].second, 1.0) << progress[k].first;
+  }
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "mesh", "setup", "solve", "warp", "write", "report"}));
   // The report says what was modelled.
   const std::string m = r.report.modelled;
   if (GetParam() == 0) EXPECT_NE(m.find("label 2: void"), std::string::npos) << m;

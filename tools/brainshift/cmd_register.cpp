@@ -2,10 +2,13 @@
 // report — from a registration scene (docs/register.md) or from flags for the common case.
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
+#include "progress_bar.h"
 #include "materials/bimodular.h"
 #include "materials/neo_hookean.h"
+#include "materials/ogden.h"
 #include "pipeline/register_job.h"
 #include "pipeline/registration_scene.h"
 
@@ -80,7 +83,8 @@ void addRegisterCommand(CLI::App& app) {
     std::string scene, out;
     RegistrationInputs in;
     RegistrationOptions o;
-    std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation";
+    std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation",
+                parenchyma = "bimodular";
     std::vector<int> voidLabels;
     bool quiet = false, noFigures = false, noContact = false, xml = false;
     double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
@@ -108,6 +112,7 @@ void addRegisterCommand(CLI::App& app) {
   a->ventricleGiven = c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: bi-modular like the parenchyma")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_option("--element", a->element, "element: averaged-pressure | linear | quadratic")->check(CLI::IsMember({"averaged-pressure", "linear", "quadratic"}))->capture_default_str();
   c->add_option("--solver", a->solver, "solver: dynamic-relaxation | newton")->check(CLI::IsMember({"dynamic-relaxation", "newton"}))->capture_default_str();
+  c->add_option("--parenchyma", a->parenchyma, "parenchyma material: bimodular (E 1800/900 Pa) | neo-hookean (E 3000 Pa) | ogden (E 1200 Pa, alpha -4.7); nu 0.49")->check(CLI::IsMember({"bimodular", "neo-hookean", "ogden"}))->capture_default_str();
   c->add_option("--void-labels", a->voidLabels, "labels meshed but left out of the mechanics (fluid cavities), e.g. 2");
   c->add_option("--refine-evidence-mm", a->o.evidenceRefineMm, "mesh this fine within 15 mm of the evidence, mm (0: off)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
@@ -135,6 +140,8 @@ void addRegisterCommand(CLI::App& app) {
       o.element = a->element == "linear"      ? TetFormulation::Linear
                   : a->element == "quadratic" ? TetFormulation::Quadratic
                                               : TetFormulation::NodalAveragedPressure;
+      if (a->parenchyma == "neo-hookean") o.parenchyma = NeoHookean::fromYoungPoisson(3000.0, 0.49);
+      if (a->parenchyma == "ogden") o.parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
       o.solver = a->solver == "newton" ? RegistrationSolver::Newton : RegistrationSolver::DynamicRelaxation;
       for (int l : a->voidLabels) {
         if (l <= 0 || l > 65535) throw CLI::ValidationError("--void-labels", "label values are 1..65535");
@@ -148,8 +155,12 @@ void addRegisterCommand(CLI::App& app) {
         else o.materials.erase(2);
       }
     }
-    o.verbose = !a->quiet;
+    // Progress bars instead of the library's stage lines; details stay in the report.
+    auto bar = std::make_shared<ProgressBar>();
+    if (!a->quiet) o.progress = [bar](const std::string& stage, double f) { bar->update(stage, f); };
+    o.verbose = false;
     const RegistrationOutcome r = runRegistration(in, o, a->out);
+    if (!a->quiet) std::fprintf(stderr, "[register] %s\n", r.solve.message.c_str());
     if (!r.solve.converged()) throw NumericalFailure("registration solve did not converge: " + r.solve.message);
     // The centre-of-gravity table (LPS mm), as in the report.
     std::printf("%-12s %26s %26s %26s\n", "structure", "preop COG (LPS mm)", "predicted shift (mm)",

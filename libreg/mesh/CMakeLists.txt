@@ -5,6 +5,7 @@ add_library(reg_mesh STATIC
   rigid_surface_aabb.cpp
   surface_projection.cpp
   harmonic_fill.cpp
+  label_surface.cpp
   surface_io.cpp
   surface_mesher.cpp
   mesh_quality.cpp

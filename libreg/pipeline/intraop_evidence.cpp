@@ -9,6 +9,8 @@
 
 #include "core/error.h"
 #include "core/node_selection.h"
+#include "image/image_io.h"
+#include "mesh/label_surface.h"
 #include "mesh/surface_io.h"
 #include "mesh/surface_projection.h"
 #include "report/markups_io.h"
@@ -49,6 +51,35 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
   if (ev.empty()) throw InputError("no intraop evidence given (a surface, landmark pairs or a node-displacement file)");
   std::map<int, Eigen::Vector3d> driven;  // node → displacement; later evidence overrides
   EvidenceLoads out;
+
+  if (!ev.brainLabelmap.empty()) {
+    const LabelImage L = readLabelImage(ev.brainLabelmap);
+    const TriangleSurface s = labelSurface(L, opt.brainLabels, opt.labelSmoothingMm, ev.brainLabelmap.string());
+    const std::vector<int> nodes = exteriorNodes(mesh);
+    Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(nodes.size()));
+    for (std::size_t k = 0; k < nodes.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = mesh.X.col(nodes[k]);
+    const std::vector<SurfaceProjection> proj = projectOntoSurface(P, s);
+    const ImageGeometry& g = L.geometry;
+    double maxShift = 0;
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      if (proj[k].onBoundary || proj[k].distance <= opt.labelGapMm || proj[k].distance > opt.maxProjectionMm) continue;
+      const Eigen::Vector3d ijk = g.physicalToIndex(P.col(static_cast<Eigen::Index>(k)));
+      const int i = static_cast<int>(std::lround(ijk.x())), j = static_cast<int>(std::lround(ijk.y())),
+                kk = static_cast<int>(std::lround(ijk.z()));
+      if (i < 0 || j < 0 || kk < 0 || i >= g.size[0] || j >= g.size[1] || kk >= g.size[2]) continue;  // not seen
+      if (opt.brainLabels.count(L.data[g.linear(i, j, kk)])) continue;  // still brain there: contact's job
+      driven[nodes[k]] = proj[k].closest - P.col(static_cast<Eigen::Index>(k));
+      maxShift = std::max(maxShift, proj[k].distance);
+      ++out.labelmapNodes;
+    }
+    if (out.labelmapNodes == 0)
+      throw InputError(ev.brainLabelmap.string() + ": the intraop brain outline does not leave the preop one by more "
+                       "than " + mm(opt.labelGapMm) + " mm anywhere: no exterior node to drive");
+    out.summary.push_back("labelmap " + ev.brainLabelmap.filename().string() + ": " +
+                          std::to_string(out.labelmapNodes) +
+                          " exterior nodes the brain outline left moved onto it (closest point, max " + mm(maxShift) +
+                          " mm)");
+  }
 
   if (!ev.surface.empty()) {
     const TriangleSurface s = readSurface(ev.surface);

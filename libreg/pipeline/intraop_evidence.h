@@ -4,9 +4,11 @@
 // of the preop mesh.
 #include <Eigen/Core>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "core/image_grid.h"
 #include "core/tet_mesh.h"
 
 namespace brainshift {
@@ -17,8 +19,11 @@ struct IntraopEvidence {
   std::filesystem::path preopLandmarks;     ///< landmarks in the preop image (.mrk.json/.fcsv)
   std::filesystem::path intraopLandmarks;   ///< the same landmarks intraoperatively (paired by label, else by order)
   std::filesystem::path nodeDisplacements;  ///< `id ux uy uz` lines for mesh nodes, mm
+  std::filesystem::path brainLabelmap;      ///< intraop labelmap whose brain outline drives the nodes it left (the sunken cortex)
 
-  bool empty() const { return surface.empty() && preopLandmarks.empty() && nodeDisplacements.empty(); }
+  bool empty() const {
+    return surface.empty() && preopLandmarks.empty() && nodeDisplacements.empty() && brainLabelmap.empty();
+  }
 };
 
 /// How exterior nodes are moved onto the intraop surface.
@@ -31,6 +36,9 @@ struct EvidenceOptions {
   SurfaceProjectionMode projection = SurfaceProjectionMode::MeanNormal;  ///< node-to-surface correspondence
   double maxProjectionMm = 25.0;  ///< exterior nodes farther than this from the surface are not driven, mm
   double maxGrazingDeg = 60.0;    ///< MeanNormal: nodes whose outward normal is further than this from ±n̄ are not driven, degrees
+  std::set<Label> brainLabels{1, 2, 3, 4};  ///< brainLabelmap: labels that make up the brain
+  double labelGapMm = 1.5;        ///< brainLabelmap: nodes farther than this from the intraop outline, and outside it, are driven, mm
+  double labelSmoothingMm = 1.0;  ///< brainLabelmap: σ of the Gaussian smoothing before contouring the outline, mm
 };
 
 /// Prescribed displacements from the evidence, one per driven node.
@@ -40,6 +48,7 @@ struct EvidenceLoads {
   int surfaceNodes = 0;               ///< nodes driven by the surface
   int landmarkNodes = 0;              ///< nodes driven by landmark pairs
   int fileNodes = 0;                  ///< nodes driven by the node-displacement file
+  int labelmapNodes = 0;              ///< nodes driven by the intraop brain labelmap
   std::vector<std::string> summary;   ///< one line per evidence: file and nodes driven
 };
 
@@ -52,6 +61,11 @@ struct EvidenceLoads {
 ///   keeps neighbouring nodes from crossing over the gyri, which closest-point projection
 ///   does once the shift exceeds the sulcal depth (ClosestPoint: to the closest point, when
 ///   that point is not on the surface's rim).
+/// - brain labelmap: its brain outline (labelSurface) is where the brain surface went.
+///   Exterior nodes that now lie outside the intraop brain (their voxel is not brain) and
+///   more than labelGapMm from the outline — the cortex sank away from them — move to the
+///   closest outline point; the rest stay with the skull contact. Nodes whose closest point
+///   is on the outline's rim (the labelmap's field-of-view edge) are not driven.
 /// - landmark pairs: the mesh vertex nearest to each preop landmark (which must lie inside
 ///   the mesh) gets the landmark's displacement, overriding a surface value there.
 /// - node file: displacements as given (override both).

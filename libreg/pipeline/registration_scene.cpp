@@ -50,8 +50,12 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
       s.inputs.evidence.intraopLandmarks = file(lm, "intraop", true);
       lm.done();
     }
+    if (in.boolean("labels_as_evidence", false)) {
+      if (s.inputs.intraopLabels.empty()) in.fail("labels_as_evidence", "needs 'labels'");
+      s.inputs.evidence.brainLabelmap = s.inputs.intraopLabels;
+    }
     if (s.inputs.evidence.empty())
-      in.fail("surface", "no evidence: give 'surface', 'landmarks' or 'node_displacements'");
+      in.fail("surface", "no evidence: give 'surface', 'landmarks', 'node_displacements' or 'labels' with 'labels_as_evidence'");
     in.done();
   }
   RegistrationOptions& o = s.options;

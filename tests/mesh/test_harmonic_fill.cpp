@@ -1,10 +1,12 @@
-// Harmonic fill of nodes the mechanics leaves out (voids), on a meshed two-label ball.
+// Harmonic fill of nodes the mechanics leaves out (voids), and label outlines as surfaces.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "mesh/harmonic_fill.h"
+#include "mesh/label_surface.h"
 #include "mesh/image_mesher.h"
 
 using namespace brainshift;
@@ -76,4 +78,25 @@ TEST(HarmonicFill, SubMeshKeepsTheSolidAndFillFollowsItsWalls) {
     EXPECT_LT((u.col(i) - mean).norm(), 1e-9) << i;
   }
   EXPECT_GT(filled, 0);
+}
+
+TEST(LabelSurface, SphereOutlineOnSlicedGridIsWhereTheSphereIs) {
+  // Ball of radius 10 mm on 1 × 1 × 2.5 mm voxels (intraop-like slices), oblique origin.
+  LabelImage img;
+  auto& g = img.geometry;
+  g.size = {32, 32, 14};
+  g.spacing = {1.0, 1.0, 2.5};
+  g.origin = {-20.0, 5.0, 30.0};
+  const Eigen::Vector3d c = g.indexToPhysical(Eigen::Vector3d(15.5, 15.5, 6.5));
+  img.data.resize(g.voxelCount());
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+        img.data[g.linear(i, j, k)] = (g.indexToPhysical(Eigen::Vector3d(i, j, k)) - c).norm() < 10 ? 3 : 1;
+  const TriangleSurface s = labelSurface(img, {3}, 1.0, "ball");
+  ASSERT_GT(s.F.cols(), 100);
+  double worst = 0;
+  for (Eigen::Index v = 0; v < s.V.cols(); ++v) worst = std::max(worst, std::abs((s.V.col(v) - c).norm() - 10.0));
+  EXPECT_LT(worst, 1.3);  // half a slice of staircase, softened by the smoothing
+  EXPECT_THROW(labelSurface(img, {7}, 1.0, "ball"), InputError);
 }

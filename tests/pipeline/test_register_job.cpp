@@ -11,6 +11,7 @@
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "phantom_writer.h"
+#include "pipeline/intraop_evidence.h"
 #include "pipeline/register_job.h"
 #include "pipeline/registration_scene.h"
 #include "pipeline/report_job.h"
@@ -341,4 +342,53 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   in.evidence.nodeDisplacements = phantomCase() / "case.json";
   EXPECT_THROW(runRegistration(in, bad, dir / "out"), InputError);
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(RegisterJob, IntraopBrainLabelmapDrivesTheNodesItsOutlineLeft) {
+  // Intraop labelmap = preop labels with a spherical cap of the brain's top carved out (as
+  // if the cortex under a craniotomy sank): the nodes there, and only there, are driven,
+  // inwards, by about the cap's depth.
+  const fs::path dir = fs::temp_directory_path() / ("brainshift_register_labelmap_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  LabelImage intra = readLabelImage(inputs().preopLabels);
+  ImageMeshOptions mo;
+  mo.sizeMm = 8.0;
+  mo.labels = {1, 2, 3, 4};
+  const TetMesh mesh = meshLabelImage(intra, mo);
+  Eigen::Vector3d top(0, 0, -1e9);
+  for (int n : exteriorNodes(mesh))
+    if (mesh.X(2, n) > top.z()) top = mesh.X.col(n);
+  const double R = 20.0, depth = 6.0;
+  const Eigen::Vector3d c = top + Eigen::Vector3d(0, 0, R - depth);  // the cap reaches `depth` below the top
+  const auto& g = intra.geometry;
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i) {
+        Label& l = intra.data[g.linear(i, j, k)];
+        if (l >= 1 && l <= 4 && (g.indexToPhysical(Eigen::Vector3d(i, j, k)) - c).norm() < R) l = 5;
+      }
+  writeLabelImage(intra, dir / "intra.nrrd");
+  IntraopEvidence ev;
+  ev.brainLabelmap = dir / "intra.nrrd";
+  const EvidenceLoads loads = evidenceLoads(ev, mesh);
+  ASSERT_GT(loads.labelmapNodes, 3);
+  EXPECT_EQ(loads.labelmapNodes, static_cast<int>(loads.ids.size()));
+  double maxShift = 0;
+  for (std::size_t k = 0; k < loads.ids.size(); ++k) {
+    const Eigen::Vector3d x = mesh.X.col(loads.ids[k]), d = loads.u.col(static_cast<Eigen::Index>(k));
+    EXPECT_LT((x - c).norm(), R + 1.0) << "driven node outside the carved cap at " << x.transpose();
+    EXPECT_LT(d.dot(c - x), 0.0) << "a driven node moves away from the sunken surface";  // inwards = away from c
+    maxShift = std::max(maxShift, d.norm());
+  }
+  EXPECT_NEAR(maxShift, depth, 2.0);  // 2 mm voxels, 1 mm smoothing
+  // Unchanged brain outline: nothing to drive, an error naming the file.
+  writeLabelImage(readLabelImage(inputs().preopLabels), dir / "same.nrrd");
+  ev.brainLabelmap = dir / "same.nrrd";
+  try {
+    evidenceLoads(ev, mesh);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("same.nrrd"), std::string::npos) << e.what();
+  }
 }

@@ -100,4 +100,21 @@ TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTru
   std::printf("  mean displacement error inside the brain %.3f mm (mean true displacement %.3f mm, %zu voxels)\n",
               sum / n, sumTrue / n, n);
   EXPECT_LT(sum / n, sumTrue / n);  // better than no registration at all
+
+  // The intraop labelmap alone as evidence (its brain outline where it left the preop one):
+  // the same accuracy target.
+  RegistrationInputs inL = in;
+  inL.evidence = {};
+  inL.evidence.brainLabelmap = in.intraopLabels;
+  const RegistrationOutcome rl = runRegistration(inL, o, dir / "register_labels");
+  ASSERT_TRUE(rl.solve.converged()) << rl.solve.message;
+  const TetMesh afterL = readMeshVtu(dir / "register_labels/mesh_intraop.vtu");
+  std::printf("  labelmap evidence (%s):\n", rl.report.evidence.c_str());
+  for (const StructureCog& truth : intraop.cogs) {
+    if (truth.label != kTumour && truth.label != kVentricles) continue;
+    const Eigen::Vector3d e =
+        meshCog(afterL, truth.label) - meshCog(before, truth.label) - (truth.intraopMesh - truth.preopMesh);
+    std::printf("  %-10s error %6.2f %6.2f %6.2f\n", labelName(truth.label).c_str(), e.x(), e.y(), e.z());
+    EXPECT_LT(e.cwiseAbs().maxCoeff(), 0.5) << labelName(truth.label);
+  }
 }

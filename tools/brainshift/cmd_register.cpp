@@ -86,7 +86,7 @@ void addRegisterCommand(CLI::App& app) {
     std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation",
                 parenchyma = "bimodular";
     std::vector<int> voidLabels;
-    bool quiet = false, noFigures = false, noContact = false, xml = false;
+    bool quiet = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
     double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
     CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr;
   };
@@ -99,6 +99,7 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--labels", a->in.preopLabels, "preop labelmap")->check(CLI::ExistingFile);
   c->add_option("--intraop-surface", a->in.evidence.surface, "exposed-cortex surface (.vtp/.vtk/.stl)")->check(CLI::ExistingFile);
   c->add_option("--intraop-labels", a->in.intraopLabels, "observed intraop labelmap (report, output grid)")->check(CLI::ExistingFile);
+  c->add_flag("--labels-as-evidence", a->labelsAsEvidence, "drive the model with the --intraop-labels brain outline too (where it left the preop outline)");
   c->add_option("--intraop-image", a->in.intraopImage, "intraop image (output grid, figures)")->check(CLI::ExistingFile);
   c->add_option("--preop-landmarks", a->in.evidence.preopLandmarks, "preop landmarks (.mrk.json/.fcsv)")->check(CLI::ExistingFile);
   c->add_option("--intraop-landmarks", a->in.evidence.intraopLandmarks, "intraop landmarks (.mrk.json/.fcsv)")->check(CLI::ExistingFile);
@@ -132,8 +133,12 @@ void addRegisterCommand(CLI::App& app) {
     } else {
       if (in.preopImage.empty()) throw CLI::RequiredError("--preop");
       if (in.preopLabels.empty()) throw CLI::RequiredError("--labels");
+      if (a->labelsAsEvidence) {
+        if (in.intraopLabels.empty()) throw CLI::ValidationError("--labels-as-evidence", "needs --intraop-labels");
+        in.evidence.brainLabelmap = in.intraopLabels;
+      }
       if (in.evidence.empty())
-        throw CLI::ValidationError("evidence", "give --intraop-surface, --preop-landmarks/--intraop-landmarks or --node-displacements");
+        throw CLI::ValidationError("evidence", "give --intraop-surface, --preop-landmarks/--intraop-landmarks, --node-displacements or --intraop-labels with --labels-as-evidence");
       o.interpolation = a->interpolation == "bspline" ? Interpolation::BSpline : Interpolation::Linear;
       o.skullContact = !a->noContact;
       o.figures = !a->noFigures;

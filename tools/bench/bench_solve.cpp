@@ -3,7 +3,10 @@
 // relaxation. Prints a table (ns per tet per internal-force pass, passes to converge, wall
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
 // [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
-// (DR progress on stderr)
+// (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +17,7 @@
 
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
+#include "fem/newton_solver.h"
 #include "mesh/image_mesher.h"
 #include "phantom.h"
 #include "phantom_writer.h"
@@ -31,18 +35,23 @@ int main(int argc, char** argv) {
   double tolerance = 0.01;
   int eigenIterations = DynamicRelaxationOptions{}.maxEigenIterations;
   bool verbose = false;
+  std::vector<double> newtonSizes;  // sizes at which Newton also runs (the reference; slow)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) csv = argv[++i];
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
     else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
     else if (a == "--verbose") verbose = true;
+    else if (a == "--newton" && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      for (std::string s; std::getline(ss, s, ',');) newtonSizes.push_back(std::stod(s));
+    }
     else if (a == "--sizes" && i + 1 < argc) {
       sizes.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3]\n");
       return 2;
     }
   }
@@ -55,7 +64,8 @@ int main(int argc, char** argv) {
   std::printf("%7s %8s %8s %8s %11s %8s %9s %8s %9s %7s\n", "size_mm", "nodes", "tets", "mesh_s", "ns/tet/pass",
               "passes", "solve_s", "status", "max|u|mm", "min_J");
   std::ofstream out(csv);
-  out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J\n";
+  out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J,"
+         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm\n";
   for (double s : sizes) {
     scene.mesh.meshing.sizeMm = s;
     auto t = Clock::now();
@@ -87,7 +97,26 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     out << s << ',' << mesh.nodeCount() << ',' << mesh.tetCount() << ',' << tMesh << ',' << nsPerTet << ','
         << r.iterations << ',' << tSolve << ',' << toString(r.status) << ',' << r.errorEstimate << ',' << maxU << ','
-        << r.minJ << '\n';
+        << r.minJ;
+    if (std::find(newtonSizes.begin(), newtonSizes.end(), s) != newtonSizes.end()) {
+      Eigen::Matrix3Xd un;
+      NewtonOptions no;
+      no.verbose = verbose;
+      t = Clock::now();
+      const SolveReport rn = solveNewton(model, sceneBoundaryConditions(loads, model, mesh), un, no);
+      const double tNewton = since(t);
+      rusage ru{};
+      getrusage(RUSAGE_SELF, &ru);  // peak of the process so far: Newton's factor dominates it
+      const double diff = (u - un).colwise().norm().maxCoeff();
+      std::printf("%7s Newton: %s after %d iterations, %.1f s, peak RSS %.0f MB; max |u_DR - u_Newton| %.4f mm\n", "",
+                  toString(rn.status), rn.iterations, tNewton, ru.ru_maxrss / 1024.0, diff);
+      std::fflush(stdout);
+      out << ',' << tNewton << ',' << rn.iterations << ',' << toString(rn.status) << ',' << ru.ru_maxrss / 1024.0 << ','
+          << diff;
+    } else {
+      out << ",,,,,";
+    }
+    out << '\n';
   }
   std::printf("\nwrote %s\n", csv.c_str());
   return 0;

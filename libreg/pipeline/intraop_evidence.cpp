@@ -170,6 +170,35 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
                           std::to_string(out.fileNodes) + " nodes");
   }
 
+  // A tet whose four nodes are all driven cannot adapt: where the evidence would squash it
+  // (J = det F < minDrivenJ, e.g. a flat tet of surface nodes at the edge of the exposure,
+  // projected by different amounts) its nodes are left to the model (contact) instead.
+  int dropped = 0;
+  for (bool again = true; again;) {
+    again = false;
+    for (int t = 0; t < mesh.tetCount(); ++t) {
+      Eigen::Matrix3d D0, D1;
+      bool all = true;
+      for (int a = 0; a < 4 && all; ++a) all = driven.count(mesh.tets(a, t)) > 0;
+      if (!all) continue;
+      const int n0 = mesh.tets(0, t);
+      for (int a = 1; a < 4; ++a) {
+        const int n = mesh.tets(a, t);
+        D0.col(a - 1) = mesh.X.col(n) - mesh.X.col(n0);
+        D1.col(a - 1) = D0.col(a - 1) + driven[n] - driven[n0];
+      }
+      if (D1.determinant() / D0.determinant() >= opt.minDrivenJ) continue;
+      for (int a = 0; a < 4; ++a) dropped += static_cast<int>(driven.erase(mesh.tets(a, t)));
+      again = true;
+    }
+  }
+  if (dropped > 0 && driven.empty())
+    throw InputError("intraop evidence: every driven node would squash a tet of driven nodes below J = " +
+                     mm(opt.minDrivenJ) + ": nothing consistent to drive");
+  if (dropped > 0)
+    out.summary.push_back(std::to_string(dropped) + " nodes left undriven: the evidence would squash a tet of driven "
+                          "nodes below J = " + mm(opt.minDrivenJ));
+
   out.u.resize(3, static_cast<Eigen::Index>(driven.size()));
   for (const auto& [node, d] : driven) {
     out.u.col(static_cast<Eigen::Index>(out.ids.size())) = d;

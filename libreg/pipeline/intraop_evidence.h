@@ -39,6 +39,7 @@ struct EvidenceOptions {
   std::set<Label> brainLabels{1, 2, 3, 4};  ///< brainLabelmap: labels that make up the brain
   double labelGapMm = 1.5;        ///< brainLabelmap: nodes farther than this from the intraop outline, and outside it, are driven, mm
   double labelSmoothingMm = 1.0;  ///< brainLabelmap: σ of the Gaussian smoothing before contouring the outline, mm
+  double minDrivenJ = 0.2;        ///< tets whose four nodes are all driven keep J ≥ this, else their nodes are left undriven
 };
 
 /// Prescribed displacements from the evidence, one per driven node.
@@ -69,6 +70,8 @@ struct EvidenceLoads {
 /// - landmark pairs: the mesh vertex nearest to each preop landmark (which must lie inside
 ///   the mesh) gets the landmark's displacement, overriding a surface value there.
 /// - node file: displacements as given (override both).
+/// Then every tet whose four nodes are all driven and which the evidence would squash below
+/// J = minDrivenJ (it cannot adapt) has its nodes' prescriptions dropped (contact takes over).
 /// Throws InputError naming the file: a surface that drives no node (does not touch the
 /// brain), a landmark outside the mesh, unpaired landmark lists, two landmarks on one node.
 EvidenceLoads evidenceLoads(const IntraopEvidence& evidence, const TetMesh& mesh, const EvidenceOptions& options = {});

@@ -81,6 +81,8 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     if (!(o.toleranceMm > 0)) m.fail("tolerance_mm", "must be > 0");
     o.evidence.maxProjectionMm = m.number("max_projection_mm", o.evidence.maxProjectionMm);
     if (!(o.evidence.maxProjectionMm > 0)) m.fail("max_projection_mm", "must be > 0");
+    o.evidence.maxGrazingDeg = m.number("max_grazing_deg", o.evidence.maxGrazingDeg);
+    if (!(o.evidence.maxGrazingDeg > 0 && o.evidence.maxGrazingDeg <= 90)) m.fail("max_grazing_deg", "must be in (0, 90]");
     o.labelSizeMm = parseLabelSizes(m, "label_size_mm");
     o.refine = parseRefinement(m, "refine");
     o.evidenceRefineMm = m.number("refine_evidence_mm", 0.0);

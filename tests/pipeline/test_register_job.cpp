@@ -2,6 +2,9 @@
 // identity warp; bad evidence fails loudly and leaves nothing behind.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -373,7 +376,22 @@ TEST(RegisterJob, IntraopBrainLabelmapDrivesTheNodesItsOutlineLeft) {
   ev.brainLabelmap = dir / "intra.nrrd";
   const EvidenceLoads loads = evidenceLoads(ev, mesh);
   ASSERT_GT(loads.labelmapNodes, 3);
-  EXPECT_EQ(loads.labelmapNodes, static_cast<int>(loads.ids.size()));
+  // Flat tets of cap nodes, all projected onto the concave dent, would invert: left undriven.
+  EXPECT_LE(static_cast<int>(loads.ids.size()), loads.labelmapNodes);
+  ASSERT_GT(loads.ids.size(), 3u);
+  for (int t = 0; t < mesh.tetCount(); ++t) {
+    int drivenCorners = 0;
+    for (int a = 0; a < 4; ++a)
+      drivenCorners += std::count(loads.ids.begin(), loads.ids.end(), mesh.tets(a, t)) > 0;
+    if (drivenCorners < 4) continue;
+    Eigen::Matrix3d D0, D1;
+    auto u = [&](int n) { return Eigen::Vector3d(loads.u.col(std::find(loads.ids.begin(), loads.ids.end(), n) - loads.ids.begin())); };
+    for (int a = 1; a < 4; ++a) {
+      D0.col(a - 1) = mesh.X.col(mesh.tets(a, t)) - mesh.X.col(mesh.tets(0, t));
+      D1.col(a - 1) = D0.col(a - 1) + u(mesh.tets(a, t)) - u(mesh.tets(0, t));
+    }
+    EXPECT_GE(D1.determinant() / D0.determinant(), 0.2) << "tet " << t;
+  }
   double maxShift = 0;
   for (std::size_t k = 0; k < loads.ids.size(); ++k) {
     const Eigen::Vector3d x = mesh.X.col(loads.ids[k]), d = loads.u.col(static_cast<Eigen::Index>(k));

@@ -12,6 +12,7 @@ BRAINSHIFT_PACKAGES=(
   libeigen3-dev libinsighttoolkit5-dev libgdcm-tools libvtk9-dev libcgal-dev libtet1.5-dev
   nlohmann-json3-dev libgtest-dev libcli11-dev libsuitesparse-dev
   libopenblas0-openmp  # optimised BLAS for CHOLMOD (Debian defaults to the ~10x slower reference BLAS)
+  elastix  # B-spline intensity registration, the baseline of tools/bench/bench_elastix (docs/benchmarks.md)
 )
 
 install_packages() {

@@ -313,13 +313,13 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       checkpointStep = n + 1;
     }
     if (opt.progress && n % 50 == 0) {
-      double f = 0.3 * std::min(1.0, static_cast<double>(n) / loadSteps);
+      double done = 0.3 * std::min(1.0, static_cast<double>(n) / loadSteps);
       if (!ramping && std::isfinite(err) && err > 0) {
         if (!(firstBound > 0)) firstBound = err;
         const double span = std::log(firstBound / (opt.tolerance / opt.safetyFactor));
-        f = 0.3 + 0.7 * std::clamp(span > 0 ? std::log(firstBound / err) / span : 1.0, 0.0, 1.0);
+        done = 0.3 + 0.7 * std::clamp(span > 0 ? std::log(firstBound / err) / span : 1.0, 0.0, 1.0);
       }
-      opt.progress(f);
+      opt.progress(done);
     }
     if (opt.verbose && opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0)
       std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN\n", n, maxDu,

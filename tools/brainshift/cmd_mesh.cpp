@@ -24,23 +24,6 @@ struct MeshArgs {
   bool noOptimise = false;
 };
 
-std::map<Label, double> parseLabelSizes(const std::vector<std::string>& items) {
-  std::map<Label, double> out;
-  for (const auto& s : items) {
-    const auto colon = s.find(':');
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument(s);
-      const int l = std::stoi(s.substr(0, colon));
-      const double mm = std::stod(s.substr(colon + 1));
-      if (l <= 0 || l > 65535) throw std::invalid_argument(s);
-      out[static_cast<Label>(l)] = mm;
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--label-size", "expected LABEL:MM (e.g. 2:2.0), got '" + s + "'");
-    }
-  }
-  return out;
-}
-
 nlohmann::json toJson(const MeshQuality& q) {
   nlohmann::json j = {{"nodes", q.nodes}, {"tets", q.tets}, {"facets", q.facets},
                       {"min_dihedral_deg", q.minDihedralDeg}, {"max_dihedral_deg", q.maxDihedralDeg},
@@ -89,6 +72,23 @@ void run(const MeshArgs& a) {
 }
 
 }  // namespace
+
+std::map<Label, double> parseLabelSizes(const std::vector<std::string>& items) {
+  std::map<Label, double> out;
+  for (const auto& s : items) {
+    const auto colon = s.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(s);
+      const int l = std::stoi(s.substr(0, colon));
+      const double mm = std::stod(s.substr(colon + 1));
+      if (l <= 0 || l > 65535) throw std::invalid_argument(s);
+      out[static_cast<Label>(l)] = mm;
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("--label-size", "expected LABEL:MM (e.g. 2:2.0), got '" + s + "'");
+    }
+  }
+  return out;
+}
 
 void addMeshCommand(CLI::App& app) {
   auto a = std::make_shared<MeshArgs>();

@@ -86,6 +86,7 @@ void addRegisterCommand(CLI::App& app) {
     std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation",
                 parenchyma = "bimodular";
     std::vector<int> voidLabels;
+    std::vector<std::string> labelSizes;
     bool quiet = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
     double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
     CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr;
@@ -115,6 +116,7 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--solver", a->solver, "solver: dynamic-relaxation | newton")->check(CLI::IsMember({"dynamic-relaxation", "newton"}))->capture_default_str();
   c->add_option("--parenchyma", a->parenchyma, "parenchyma material: bimodular (E 1800/900 Pa) | neo-hookean (E 3000 Pa) | ogden (E 1200 Pa, alpha -4.7); nu 0.49")->check(CLI::IsMember({"bimodular", "neo-hookean", "ogden"}))->capture_default_str();
   c->add_option("--void-labels", a->voidLabels, "labels meshed but left out of the mechanics (fluid cavities), e.g. 2");
+  c->add_option("--label-size", a->labelSizes, "per-label mesh size LABEL:MM, repeatable (e.g. --label-size 3:2.5 refines the tumour)");
   c->add_option("--refine-evidence-mm", a->o.evidenceRefineMm, "mesh this fine within 15 mm of the evidence, mm (0: off)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
@@ -148,6 +150,7 @@ void addRegisterCommand(CLI::App& app) {
       if (a->parenchyma == "neo-hookean") o.parenchyma = NeoHookean::fromYoungPoisson(3000.0, 0.49);
       if (a->parenchyma == "ogden") o.parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
       o.solver = a->solver == "newton" ? RegistrationSolver::Newton : RegistrationSolver::DynamicRelaxation;
+      o.labelSizeMm = parseLabelSizes(a->labelSizes);
       for (int l : a->voidLabels) {
         if (l <= 0 || l > 65535) throw CLI::ValidationError("--void-labels", "label values are 1..65535");
         o.voidLabels.insert(static_cast<Label>(l));

@@ -11,7 +11,7 @@ function(brainshift_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir core image mesh phantom materials fem warp report pipeline cli)
+foreach(dir core image mesh phantom materials fem warp report pipeline cli stability bench_metrics)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

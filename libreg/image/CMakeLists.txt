@@ -2,5 +2,6 @@ add_library(reg_image STATIC
   image_io.cpp
   labelmap.cpp
   segmentation_io.cpp)
-target_link_libraries(reg_image PUBLIC reg_core PRIVATE brainshift_itk)
+find_package(ZLIB REQUIRED)  # raw NIfTI voxel check (the NIfTI reader zeroes NaN/Inf)
+target_link_libraries(reg_image PUBLIC reg_core PRIVATE brainshift_itk ZLIB::ZLIB)
 brainshift_target_defaults(reg_image)

@@ -7,9 +7,16 @@
 #include <itkNiftiImageIOFactory.h>
 #include <itkNrrdImageIOFactory.h>
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <mutex>
+#include <vector>
 
 #include "core/atomic_write.h"
 #include "core/error.h"
@@ -58,6 +65,71 @@ itk::ImageIOBase::Pointer inspect(const std::filesystem::path& path) {
   return io;
 }
 
+bool isNifti(const std::filesystem::path& path) {
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  auto ends = [&](const std::string& e) {
+    return name.size() >= e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
+  };
+  return ends(".nii") || ends(".nii.gz");
+}
+
+// True when a single-file NIfTI-1/2 image of float32/float64 voxels holds a NaN or Inf. The
+// NIfTI reader under ITK silently sets non-finite floats to 0, so they must be found in the
+// raw voxel data (zlib reads plain and gzipped files alike).
+bool niftiHasNonFinite(const std::filesystem::path& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return false;  // ITK reports unreadable files
+  struct Closer {
+    gzFile f;
+    ~Closer() { gzclose(f); }
+  } closer{f};
+  unsigned char h[540];
+  if (gzread(f, h, 4) != 4) return false;
+  std::int32_t size;
+  std::memcpy(&size, h, 4);
+  const bool swap = size != 348 && size != 540;
+  if (swap) size = static_cast<std::int32_t>(__builtin_bswap32(static_cast<std::uint32_t>(size)));
+  if (size != 348 && size != 540) return false;
+  if (gzread(f, h + 4, static_cast<unsigned>(size - 4)) != size - 4) return false;
+  auto get = [&](int at, auto v) {  // field of the header's type, byte order fixed
+    std::memcpy(&v, h + at, sizeof v);
+    if (swap) std::reverse(reinterpret_cast<unsigned char*>(&v), reinterpret_cast<unsigned char*>(&v) + sizeof v);
+    return v;
+  };
+  const bool v1 = size == 348;
+  const int datatype = get(v1 ? 70 : 12, std::int16_t{});
+  if (datatype != 16 && datatype != 64) return false;  // only float32 / float64 can hold NaN
+  const int bytes = datatype == 16 ? 4 : 8;
+  const long long rank = v1 ? get(40, std::int16_t{}) : get(16, std::int64_t{});
+  long long count = 1;
+  for (long long a = 1; a <= std::min(rank, 7LL); ++a)
+    count *= v1 ? get(static_cast<int>(40 + 2 * a), std::int16_t{}) : get(static_cast<int>(16 + 8 * a), std::int64_t{});
+  const long long offset = v1 ? static_cast<long long>(get(108, float{})) : get(168, std::int64_t{});
+  if (count <= 0 || offset < size || gzseek(f, static_cast<z_off_t>(offset), SEEK_SET) < 0) return false;
+  std::vector<unsigned char> buf(1 << 20);
+  while (count > 0) {
+    const long long n = std::min<long long>(count, static_cast<long long>(buf.size()) / bytes);
+    const int got = gzread(f, buf.data(), static_cast<unsigned>(n * bytes));
+    if (got <= 0) return false;  // short file: ITK reports it
+    for (int k = 0; k + bytes <= got; k += bytes) {
+      unsigned char* p = buf.data() + k;
+      if (swap) std::reverse(p, p + bytes);
+      double v;
+      if (bytes == 4) {
+        float x;
+        std::memcpy(&x, p, 4);
+        v = x;
+      } else {
+        std::memcpy(&v, p, 8);
+      }
+      if (!std::isfinite(v)) return true;
+    }
+    count -= got / bytes;
+  }
+  return false;
+}
+
 template <class T>
 Image<T> readAs(const std::filesystem::path& path) {
   using ItkImage = itk::Image<T, 3>;
@@ -95,6 +167,8 @@ void writeAs(const Image<T>& img, const std::filesystem::path& path) {
 
 ScalarImage readScalarImage(const std::filesystem::path& path) {
   inspect(path);
+  if (isNifti(path) && niftiHasNonFinite(path))
+    throw InputError(path.string() + ": image contains NaN or Inf values");
   ScalarImage img = readAs<float>(path);
   for (float v : img.data)
     if (!std::isfinite(v)) throw InputError(path.string() + ": image contains NaN or Inf values");

@@ -198,7 +198,8 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     writeMeshVtu(mesh, resultPath, fields);
     rep.written.push_back(resultPath.string());
   }
-  if (scene.solver.type == "explicit" && !scene.outputs.history.empty()) {
+  // A failed run's history stops at the failure: like result.vtu, written only on success.
+  if (rep.solve.converged() && scene.solver.type == "explicit" && !scene.outputs.history.empty()) {
     const auto historyPath = resolveOut(scene.outputs.history);
     writeTsvTable(historyTable(history), historyPath);
     rep.written.push_back(historyPath.string());

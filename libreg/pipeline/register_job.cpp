@@ -302,6 +302,10 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   const DisplacementImage& field = w.field;
   const ScalarImage& warped = w.warped;
   const LabelImage& warpedLabels = w.warpedLabels;
+  if (w.vacatedVoxels > 0)
+    rep.notes.push_back(std::to_string(w.vacatedVoxels) + " voxels the brain vacated (inside the preop mesh, outside the "
+                        "deformed one, e.g. under the craniotomy) are label 0 and intensity 0 in the warped T1 and "
+                        "labels; the displacement field keeps d = 0 there");
   stage("warp", t);
 
   // --- outputs ---------------------------------------------------------------------

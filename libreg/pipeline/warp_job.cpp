@@ -12,11 +12,20 @@ namespace brainshift {
 namespace fs = std::filesystem;
 
 WarpResult warpStage(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
-                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation) {
+                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation,
+                     float vacatedValue) {
   WarpResult w;
-  w.field = meshResamplingField(mesh, u, grid, {}, &w.report);
+  std::vector<std::uint8_t> now, before;
+  w.field = meshResamplingField(mesh, u, grid, {}, &w.report, &now);
+  meshResamplingField(mesh, Eigen::Matrix3Xd::Zero(3, mesh.nodeCount()), grid, {}, nullptr, &before);
   w.warped = resampleImage(image, w.field, interpolation);
   if (labels) w.warpedLabels = resampleLabels(*labels, w.field);
+  for (std::size_t v = 0; v < now.size(); ++v) {
+    if (now[v] || !before[v]) continue;
+    ++w.vacatedVoxels;
+    w.warped.data[v] = vacatedValue;
+    if (labels) w.warpedLabels.data[v] = 0;
+  }
   return w;
 }
 

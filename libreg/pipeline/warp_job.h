@@ -20,12 +20,17 @@ struct WarpResult {
   ScalarImage warped;       ///< preop image resampled through it
   LabelImage warpedLabels;  ///< preop labels resampled (nearest); empty when no labels were given
   MeshWarpReport report;    ///< voxels covered, inverted tets skipped, time
+  std::size_t vacatedVoxels = 0;  ///< voxels inside the preop mesh but outside the deformed one
 };
 
 /// Field of `mesh` displaced by `u` (3×nodes, mm) on `grid`; `image` (and `labels` if not
-/// null) resampled through it.
+/// null) resampled through it. Voxels the brain vacated (inside the undeformed mesh, outside
+/// the deformed one: the gap under a craniotomy) keep d = 0 in the field — a transform cannot
+/// say "nothing came here" — but in the warped image and labels they get `vacatedValue` and
+/// label 0, not the preop brain that the identity would show there.
 WarpResult warpStage(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
-                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation);
+                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation,
+                     float vacatedValue = 0.0f);
 
 /// Segments for the labels in `values`, named from `names` ("label<N>" otherwise), Slicer-like colours.
 std::vector<SegmentInfo> segmentInfos(const std::vector<Label>& values, const std::map<Label, std::string>& names);

@@ -33,7 +33,8 @@ double det3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vec
 }  // namespace
 
 DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
-                                      const MeshWarpOptions& options, MeshWarpReport* report) {
+                                      const MeshWarpOptions& options, MeshWarpReport* report,
+                                      std::vector<std::uint8_t>* coveredOut) {
   const auto t0 = std::chrono::steady_clock::now();
   if (u.cols() != mesh.X.cols())
     throw InputError("meshResamplingField: displacement has " + std::to_string(u.cols()) +
@@ -150,6 +151,7 @@ DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3X
     report->invertedTets = inverted;
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  if (coveredOut) *coveredOut = std::move(covered);
   return field;
 }
 

@@ -3,6 +3,8 @@
 // φ(X) = X + u(X), found by locating each voxel in the *deformed* mesh.
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "core/image_grid.h"
 #include "core/tet_mesh.h"
@@ -14,7 +16,9 @@ namespace brainshift {
 /// moves with it), everything outside it — CSF rim, skull, scalp, air — is rigidly attached
 /// to the head and does not move between the preop and intraop images, so those voxels
 /// resample from where they are. (A gap can open between the deformed brain surface and the
-/// skull; it too resamples in place, i.e. shows the preop CSF/skull there.)
+/// skull, e.g. under a craniotomy; it too resamples in place, so a transform applied to the
+/// preop image shows preop brain there. warpStage (pipeline/warp_job.h) marks those voxels
+/// as vacated in the warped image and labels it writes.)
 enum class OutsideMesh {
   Zero,  ///< d = 0: tissue outside the model (skull, scalp) does not move
 };
@@ -44,8 +48,10 @@ struct MeshWarpReport {
 /// id order, so a voxel on a shared face (or inside overlapping tets) belongs to the lowest
 /// tet id containing it: race-free, and the same field for any number of OpenMP threads.
 /// Tets with J ≤ 0 are skipped and counted (report->invertedTets); the voxels only they
-/// cover get the OutsideMesh value. Throws InputError when u does not have one column per node.
+/// cover get the OutsideMesh value. `covered`, when given, receives one byte per voxel: 1
+/// where a deformed tet covers it. Throws InputError when u does not have one column per node.
 DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
-                                      const MeshWarpOptions& options = {}, MeshWarpReport* report = nullptr);
+                                      const MeshWarpOptions& options = {}, MeshWarpReport* report = nullptr,
+                                      std::vector<std::uint8_t>* covered = nullptr);
 
 }  // namespace brainshift

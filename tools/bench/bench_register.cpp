@@ -81,11 +81,12 @@ std::vector<Config> sweep(double referenceMm) {
     return &v.back();
   };
   add("reference", "reference", {"--tolerance-mm", "0.002"}, referenceMm)->solver = "DR 0.002";
-  for (double s : {6.0, 5.0, 4.0, 3.0, 2.5}) add("mesh", "mesh_" + str(s), {}, s);
+  for (double s : {6.0, 5.0, 4.0, 3.0, 2.5, 2.0}) add("mesh", "mesh_" + str(s), {}, s);
   for (double s : {6.0, 4.0}) {
     auto* c = add("refine", "refine_" + str(s) + "_2.5", {"--refine-evidence-mm", "2.5"}, s);
     c->element = "averaged-pressure, 2.5 mm at the craniotomy";
   }
+  add("refine", "tumour_4_2.5", {"--label-size", "3:2.5"}, 4.0)->element = "averaged-pressure, tumour 2.5 mm";
   for (double s : {6.0, 4.0}) add("element", "linear_" + str(s), {"--element", "linear"}, s)->element = "linear";
   add("element", "quadratic_6", {"--element", "quadratic"}, 6.0)->element = "quadratic";
   for (double t : {0.1, 0.03, 0.003}) add("tolerance", "tol_" + str(t), {"--tolerance-mm", str(t)}, 4.0)->solver = "DR " + str(t);

@@ -152,6 +152,27 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   long relaxSteps = 0;
   double err = INFINITY, prevMaxDu = 0;
   double firstBound = 0;  // first finite error bound after the ramp (progress only)
+  // max|r| over free, non-contact DOFs / max(|f_ext|, |reaction|): the convergence check's
+  // second half (contact DOFs carry the skull's reaction, which r does not include).
+  Eigen::Matrix3Xd balanceMask = freeMask;
+  for (int node : opt.contact.nodes) balanceMask.col(node).setZero();
+  double relResidual = NAN;
+  auto relativeResidual = [&](const Eigen::Matrix3Xd& fi, double s) {
+    double r = 0, scale = 0;
+    for (int i = 0; i < ndof; ++i) {
+      const double load = s * dofs.load.data()[i];
+      scale = std::max(scale, std::abs(load));
+      if (balanceMask.data()[i] > 0) r = std::max(r, std::abs(load - fi.data()[i]));
+      else if (freeMask.data()[i] == 0) scale = std::max(scale, std::abs(fi.data()[i]));
+    }
+    // Round-off floor for unloaded models: 1e-6 of the force that moves a typical node by
+    // a typical element size (k_ii ≈ m_i λmax in the scaled masses; the median mass, as
+    // mass-scaled slivers are far heavier).
+    std::vector<double> m(mass.data(), mass.data() + mass.size());
+    std::nth_element(m.begin(), m.begin() + static_cast<long>(m.size() / 2), m.end());
+    scale = std::max(scale, 1e-6 * m[m.size() / 2] * lmax * h);
+    return r / scale;
+  };
   const auto tLoop = Clock::now();
   double tLoadEnd = 0, tCheck = 0;
   SolveStatus status = SolveStatus::MaxIterations;
@@ -279,10 +300,15 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       }
       below = opt.safetyFactor * err < opt.tolerance ? below + 1 : 0;
       if (below >= opt.convergedSteps) {
-        status = SolveStatus::Converged;
-        ++n;
-        ++steps;
-        break;
+        // f (now in fPrev after the swap) is f_int at the start of this step.
+        relResidual = relativeResidual(fPrev, sNow);
+        if (relResidual <= opt.residualTolerance) {
+          status = SolveStatus::Converged;
+          ++n;
+          ++steps;
+          break;
+        }
+        below = 0;  // the increments stalled but the forces do not balance: keep going
       }
     }
     // Stable-step re-check at the current deformation (when it has changed by more than a
@@ -345,7 +371,9 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   std::ostringstream os;
   os << "dynamic relaxation: " << toString(status) << " after " << steps << " steps (" << loadSteps
      << " loading; lambda_max " << lmax << " of the bound, estimate " << lmaxEstimate << ", " << backoffs
-     << " back-offs), error bound " << err << " mm, residual " << rep.residual << " uN, min J " << rep.minJ;
+     << " back-offs), error bound " << err << " mm, residual " << rep.residual << " uN";
+  if (std::isfinite(relResidual)) os << " (relative " << relResidual << ")";  // checked only once the bound held
+  os << ", min J " << rep.minJ;
   if (rep.invertedElement >= 0)
     os << ", inverted element " << rep.invertedElement << " at (" << rep.invertedPosition.transpose() << ") mm";
   rep.message = os.str();

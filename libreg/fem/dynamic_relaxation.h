@@ -18,6 +18,10 @@ struct DynamicRelaxationOptions {
   int loadSteps = 0;          ///< steps of the 10t³−15t⁴+6t⁵ load ramp; 0 = one estimated lowest period
   int convergedSteps = 10;    ///< consecutive steps the bound must stay below tolerance
   double safetyFactor = 1.5;  ///< stop when safetyFactor × bound < tolerance (the bound assumes one dominant mode)
+  /// ... and when the out-of-balance force at free, non-contact DOFs is at most this × the
+  /// force scale (largest load or reaction): the bound reads the increments, which stall
+  /// where mass scaling made nodes heavy (slivers), while their residual stays large
+  double residualTolerance = 1e-3;
   double timeStepScale = 1.0; ///< multiplies the stable step (values > 1 are unstable; for tests)
   int recheckInterval = 200;  ///< steps between stable-step re-checks at the current deformation
   int estimateInterval = 10;  ///< steps per Rayleigh-quotient estimate of the lowest frequency
@@ -51,7 +55,8 @@ struct DynamicRelaxationOptions {
 /// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed
 /// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay.
 /// Stop: safetyFactor·ρ/(1−ρ)·max|Δu| < tolerance for convergedSteps steps after the ramp,
-/// with ρ the larger of the observed decay rate of max|Δu| and the theoretical rate √β.
+/// with ρ the larger of the observed decay rate of max|Δu| and the theoretical rate √β,
+/// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|).
 SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                                    const DynamicRelaxationOptions& options = {});
 

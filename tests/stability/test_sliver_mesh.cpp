@@ -176,8 +176,8 @@ TEST(SliverMesh, ExtremeSliversDynamicRelaxationReportsAStatus) {
 
 // ... and never claims convergence while the actual error exceeds the tolerance.
 TEST(SliverMesh, ExtremeSliversDynamicRelaxationNeverConvergesFalsely) {
-  GTEST_SKIP() << "fem/dynamic_relaxation.cpp: with slivers of quality 3e-4 DR reports Converged at tolerance 0.03-0.3 mm "
-                  "with an actual error of 0.68 mm (the heavily mass-scaled sliver nodes barely move; the bound misses them)";
+  // (Before the residual half of the convergence test, DR reported Converged here at 0.03–0.3 mm
+  // with an actual error of 0.68 mm: the heavily mass-scaled sliver nodes barely move.)
   const SliverBox b(1e-3);
   const FeModel model(b.mesh, {{1, Ogden::fromYoungPoisson(3000, -4.7, 0.49), kRho}});
   const AffineBoundary ab(model, b.L);
@@ -187,8 +187,12 @@ TEST(SliverMesh, ExtremeSliversDynamicRelaxationNeverConvergesFalsely) {
     o.maxIterations = 50000;
     Eigen::Matrix3Xd u;
     const SolveReport r = solveDynamicRelaxation(model, ab.bc, u, o);
+    std::printf("  tol %.2g mm: %s; actual error %.3g mm\n", tol, toString(r.status), maxNodalDifference(u, ab.exact));
+    ASSERT_TRUE(u.allFinite());
     if (r.converged()) {
       EXPECT_LE(maxNodalDifference(u, ab.exact), tol) << r.message;
+    } else {
+      EXPECT_EQ(r.status, SolveStatus::MaxIterations) << r.message;
     }
   }
 }

@@ -212,6 +212,15 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       return true;
     };
     if (chk.invertedElement >= 0) {
+      if (opt.verbose) {  // which state went bad, for diagnosis
+        int bad = -1;
+        for (int i = 0; i < N && bad < 0; ++i)
+          if (!u.col(i).allFinite()) bad = i;
+        std::fprintf(stderr, "DR step %d: element %d J <= 0 or NaN (first non-finite node %d%s)\n", n,
+                     chk.invertedElement, bad,
+                     bad >= 0 && std::find(opt.contact.nodes.begin(), opt.contact.nodes.end(), bad) != opt.contact.nodes.end()
+                         ? ", a contact node" : "");
+      }
       // An inversion reached by an oscillating blow-up (large, growing, sign-flipping
       // steps) is a divergence; otherwise the load itself inverts the element.
       // Under an estimated λmax any inversion may be a fast blow-up: retry first.

@@ -161,7 +161,12 @@ class AabbSurface final : public RigidSurface {
     const double R = d + 2 * cache.reach;
     thread_local std::vector<Tree::Primitive_id> ids;
     ids.clear();
-    tree_.all_intersected_primitives(K::Sphere_3(K::Point_3(x[0], x[1], x[2]), R * R), std::back_inserter(ids));
+    // A box around the ball, not K::Sphere_3: CGAL intersects a Sphere_3 as the sphere's
+    // surface only, so triangles entirely inside the ball (small facets next to the node)
+    // would be missed and the cached closest point would jump to a farther facet. The box
+    // is a solid and a superset of the ball: extra candidates cost little, none are lost.
+    tree_.all_intersected_primitives(CGAL::Bbox_3(x[0] - R, x[1] - R, x[2] - R, x[0] + R, x[1] + R, x[2] + R),
+                                     std::back_inserter(ids));
     cache.triangles.clear();
     for (const auto& id : ids) cache.triangles.push_back(static_cast<int>(id - tris_.begin()));
   }

@@ -263,6 +263,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     DynamicRelaxationOptions dro;
     dro.tolerance = opt.toleranceMm;
     dro.contact = contact;
+    dro.verbose = opt.verbose;
     if (opt.progress) dro.progress = [&](double f) { opt.progress("solve", f); };
     outcome.solve = solveDynamicRelaxation(model, bc, uFe, dro);
   }

@@ -84,8 +84,8 @@ TriangleSurface uvSphere(double r, int rings, int segments) {
 
 // Cached queries (the contact solver's path) must give exactly the uncached answer for a
 // point that wanders on, inside and outside the surface, including across cache refreshes.
-TEST(RigidSurface, CachedQueryEqualsTreeQueryAlongRandomWalks) {
-  const TriangleSurface sphere = uvSphere(50, 24, 48);
+void expectCachedEqualsTree(double r, int rings, int segments, double stepMm) {
+  const TriangleSurface sphere = uvSphere(r, rings, segments);
   const auto S = makeRigidSurface(sphere);
   std::srand(7);
   auto rnd = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
@@ -95,7 +95,7 @@ TEST(RigidSurface, CachedQueryEqualsTreeQueryAlongRandomWalks) {
     Eigen::Vector3d x = sphere.V.col(std::rand() % sphere.V.cols());
     SurfaceQueryCache cache;
     for (int step = 0; step < 300; ++step) {
-      x += 0.08 * Eigen::Vector3d(rnd(), rnd(), rnd());
+      x += stepMm * Eigen::Vector3d(rnd(), rnd(), rnd());
       if (cache.provablyInside(x)) {
         ++insideSkips;
         EXPECT_LT(S->query(x).signedDistance, 0);
@@ -107,12 +107,20 @@ TEST(RigidSurface, CachedQueryEqualsTreeQueryAlongRandomWalks) {
       ASSERT_NEAR(a.signedDistance, b.signedDistance, 1e-9) << "walk " << walk << " step " << step;
       ASSERT_LT((a.closest - b.closest).norm(), 1e-7);
       ASSERT_NEAR(a.normal.norm(), 1.0, 1e-12);
-      // The sign agrees with the smooth sphere away from its facets' chord error (~0.2 mm).
-      if (std::abs(x.norm() - 50) > 0.3) {
-        EXPECT_EQ(a.signedDistance > 0, x.norm() > 50);
+      // The sign agrees with the smooth sphere away from its facets' chord error.
+      if (std::abs(x.norm() - r) > 0.006 * r) {
+        EXPECT_EQ(a.signedDistance > 0, x.norm() > r);
       }
     }
   }
   EXPECT_GT(refreshed, 40);      // the walks left their caches' reach
   EXPECT_GT(insideSkips, 100);   // and went inside far enough to skip queries
 }
+
+TEST(RigidSurface, CachedQueryEqualsTreeQueryAlongRandomWalks) { expectCachedEqualsTree(50, 24, 48, 0.08); }
+
+// Facets far smaller than the cache's ball (0.1–0.3 mm edges against a ≥ 1 mm ball): every
+// candidate facet lies inside the ball. (The cache once gathered candidates with a CGAL
+// Sphere_3, which intersects as a surface only and lost them: contact nodes on fine
+// meshes then jumped to a farther facet and inverted their tets.)
+TEST(RigidSurface, CachedQueryEqualsTreeQueryOnFacetsSmallerThanTheCache) { expectCachedEqualsTree(4, 40, 80, 0.05); }

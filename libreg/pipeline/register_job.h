@@ -39,7 +39,7 @@ enum class RegistrationSolver {
 
 /// Model and output choices; the defaults are the registration model of DESIGN.md §3.
 struct RegistrationOptions {
-  double meshSizeMm = 4.0;                 ///< CGAL cell size, mm
+  double meshSizeMm = 5.0;                 ///< CGAL cell size, mm (5: on the speed-against-error Pareto front, docs/benchmarks.md)
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding meshSizeMm, mm
   std::vector<RefinementBall> refine;      ///< LPS balls meshed finer (local refinement)
   double evidenceRefineMm = 0;             ///< > 0: cell size within the ball around the evidence (surface or landmarks) plus 15 mm, mm

@@ -285,16 +285,25 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
     } else {
       EXPECT_GE(progress[k].second, progress[k - 1].second) << progress[k].first;
     }
-    if (k + 1 == progress.size() || progress[k + 1].first != progress[k].first)
+    if (k + 1 == progress.size() || progress[k + 1].first != progress[k].first) {
       EXPECT_EQ(progress[k].second, 1.0) << progress[k].first;
+    }
   }
   EXPECT_EQ(stages, (std::vector<std::string>{"read", "mesh", "setup", "solve", "warp", "write", "report"}));
   // The report says what was modelled.
   const std::string m = r.report.modelled;
-  if (GetParam() == 0) EXPECT_NE(m.find("label 2: void"), std::string::npos) << m;
-  if (GetParam() == 1) EXPECT_NE(m.find("Newton"), std::string::npos) << m;
-  if (GetParam() == 2) EXPECT_NE(m.find("quadratic tets"), std::string::npos) << m;
-  if (GetParam() == 3) EXPECT_NE(m.find("linear tets"), std::string::npos) << m;
+  if (GetParam() == 0) {
+    EXPECT_NE(m.find("label 2: void"), std::string::npos) << m;
+  }
+  if (GetParam() == 1) {
+    EXPECT_NE(m.find("Newton"), std::string::npos) << m;
+  }
+  if (GetParam() == 2) {
+    EXPECT_NE(m.find("quadratic tets"), std::string::npos) << m;
+  }
+  if (GetParam() == 3) {
+    EXPECT_NE(m.find("linear tets"), std::string::npos) << m;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(VoidNewtonQuadraticLinear, RegisterModels, ::testing::Values(0, 1, 2, 3));

@@ -118,3 +118,46 @@ TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTru
     EXPECT_LT(e.cwiseAbs().maxCoeff(), 0.5) << labelName(truth.label);
   }
 }
+
+// The large preset (~15 mm shift): the pipeline stays stable (converged, no inverted tet,
+// finite field) and its errors are reported. Its COG accuracy is printed, and bounded only
+// loosely (half the true tumour shift), as the issue asks for stability here, not a target.
+TEST(RegisterSynthetic, LargePresetStaysStableAndReportsItsErrors) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_register_synthetic_large";
+  fs::remove_all(dir);
+  const PhantomOptions po;
+  const PhantomCase preop = makePhantom(po);
+  writePhantomCase(preop, po, dir / "case");
+  const IntraopCase intraop = makeIntraopCase(po, preop, intraopPreset("large").intraop);
+  ASSERT_EQ(intraop.truth.solve.status, SolveStatus::Converged) << intraop.truth.solve.message;
+  writeIntraopCase(intraop, dir / "case");
+  RegistrationInputs in;
+  in.preopImage = dir / "case/preop_t1.nrrd";
+  in.preopLabels = dir / "case/preop_labels.nrrd";
+  in.evidence.surface = dir / "case/exposed_cortex.vtp";
+  in.intraopLabels = dir / "case/intraop_labels.nrrd";
+  in.intraopImage = dir / "case/intraop_t1.nrrd";
+  RegistrationOptions o;
+  o.figures = false;
+  const RegistrationOutcome r = runRegistration(in, o, dir / "register");
+  ASSERT_TRUE(r.solve.converged()) << r.solve.message;
+  EXPECT_GT(r.solve.minJ, 0.0);
+  const DisplacementImage est = readDisplacementField(dir / "register/displacement_field.nrrd");
+  for (const auto& d : est.data) ASSERT_TRUE(d.allFinite());
+  const TetMesh before = readMeshVtu(dir / "register/mesh_preop.vtu");
+  const TetMesh after = readMeshVtu(dir / "register/mesh_intraop.vtu");
+  std::printf("  large preset (%s; max |u| %.2f mm, min J %.3f):\n", r.report.evidence.c_str(),
+              r.report.maxDisplacementMm, r.solve.minJ);
+  for (const StructureCog& truth : intraop.cogs) {
+    if (truth.label != kTumour && truth.label != kVentricles) continue;
+    const Eigen::Vector3d trueShift = truth.intraopMesh - truth.preopMesh;
+    const Eigen::Vector3d e = meshCog(after, truth.label) - meshCog(before, truth.label) - trueShift;
+    std::printf("  %-10s true shift %6.2f %6.2f %6.2f   error %6.2f %6.2f %6.2f mm\n", labelName(truth.label).c_str(),
+                trueShift.x(), trueShift.y(), trueShift.z(), e.x(), e.y(), e.z());
+    if (truth.label == kTumour) {
+      EXPECT_LT(e.norm(), 0.5 * trueShift.norm());
+    }
+  }
+  for (const auto& s : r.report.structures)
+    if (s.hausdorff95Mm) std::printf("  %-10s HD95 %.2f mm, Dice %.3f\n", s.name.c_str(), *s.hausdorff95Mm, s.dice.value_or(-1));
+}

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <fstream>
 #include <unistd.h>
 
@@ -58,6 +59,22 @@ bool onlyStagingFree(const fs::path& dir) {
         e.path().filename().string().find(".partial") != std::string::npos)
       return false;
   return true;
+}
+// Tumour and ventricles both reported, each shifted by t (to 0.05 mm).
+void expectInteriorShiftedBy(const RegistrationOutcome& r, const Eigen::Vector3d& t) {
+  int checked = 0;
+  for (const auto& s : r.report.structures)
+    if (s.name == "tumour" || s.name == "ventricles") {
+      ++checked;
+      EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
+    }
+  EXPECT_EQ(checked, 2);
+}
+
+// `id ux uy uz` lines giving every node in `ids` the displacement t.
+void writeNodeFile(const fs::path& path, const std::vector<int>& ids, const Eigen::Vector3d& t) {
+  std::ofstream f(path);
+  for (int i : ids) f << i << " " << t.x() << " " << t.y() << " " << t.z() << "\n";
 }
 }  // namespace
 
@@ -114,21 +131,14 @@ TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
   mo.labels = o.meshLabels;
   const int nodeCount = meshLabelImage(readLabelImage(inputs().preopLabels), mo).nodeCount();
   const fs::path nodes = out.string() + "_nodes.txt";
-  {
-    std::ofstream f(nodes);
-    for (int i = 0; i < nodeCount; ++i) f << i << " " << t.x() << " " << t.y() << " " << t.z() << "\n";
-  }
+  std::vector<int> all(static_cast<std::size_t>(nodeCount));
+  std::iota(all.begin(), all.end(), 0);
+  writeNodeFile(nodes, all, t);
   RegistrationInputs in = inputs();
   in.evidence.nodeDisplacements = nodes;
   const RegistrationOutcome r = runRegistration(in, o, out);
   ASSERT_TRUE(r.solve.converged()) << r.solve.message;
-  int checked = 0;
-  for (const auto& s : r.report.structures)
-    if (s.name == "tumour" || s.name == "ventricles") {
-      ++checked;
-      EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
-    }
-  EXPECT_EQ(checked, 2);
+  expectInteriorShiftedBy(r, t);
   // The warp and report stages alone, from register's files, reproduce its outputs.
   WarpJobInputs wi;
   wi.mesh = out / "mesh_preop.vtu";
@@ -259,23 +269,14 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
   mo.labels = o.meshLabels;
   const TetMesh mesh = meshLabelImage(readLabelImage(inputs().preopLabels), mo);
   const fs::path nodes = out.string() + "_nodes.txt";
-  {
-    std::ofstream f(nodes);
-    for (int i : exteriorNodes(mesh)) f << i << " " << t.x() << " " << t.y() << " " << t.z() << "\n";
-  }
+  writeNodeFile(nodes, exteriorNodes(mesh), t);
   RegistrationInputs in = inputs();
   in.evidence.nodeDisplacements = nodes;
   std::vector<std::pair<std::string, double>> progress;  // (stage, fraction) as reported
   o.progress = [&](const std::string& stage, double f) { progress.emplace_back(stage, f); };
   const RegistrationOutcome r = runRegistration(in, o, out);
   ASSERT_TRUE(r.solve.converged()) << r.solve.message;
-  int checked = 0;
-  for (const auto& s : r.report.structures)
-    if (s.name == "tumour" || s.name == "ventricles") {
-      ++checked;
-      EXPECT_LT((s.predictedShift - t).cwiseAbs().maxCoeff(), 0.05) << s.name << ": " << s.predictedShift.transpose();
-    }
-  EXPECT_EQ(checked, 2);
+  expectInteriorShiftedBy(r, t);
   // Progress: every stage in order, each from 0 to 1, fractions never decreasing.
   std::vector<std::string> stages;
   for (std::size_t k = 0; k < progress.size(); ++k) {

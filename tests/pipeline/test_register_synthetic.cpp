@@ -34,24 +34,35 @@ Eigen::Vector3d meshCog(const TetMesh& m, int label) {
   }
   return c / v;
 }
-}  // namespace
 
-TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTruth) {
-  const fs::path dir = fs::temp_directory_path() / "brainshift_register_synthetic";
+// The phantom and its intraop half for `preset`, written to dir/case.
+IntraopCase writeCase(const fs::path& dir, const std::string& preset) {
   fs::remove_all(dir);
   const PhantomOptions po;
   const PhantomCase preop = makePhantom(po);
   writePhantomCase(preop, po, dir / "case");
-  const IntraopCase intraop = makeIntraopCase(po, preop, intraopPreset("default").intraop);
-  ASSERT_EQ(intraop.truth.solve.status, SolveStatus::Converged) << intraop.truth.solve.message;
+  IntraopCase intraop = makeIntraopCase(po, preop, intraopPreset(preset).intraop);
   writeIntraopCase(intraop, dir / "case");
+  return intraop;
+}
 
+// Registration inputs of a written case: its exposed cortex as the only evidence.
+RegistrationInputs caseInputs(const fs::path& dir) {
   RegistrationInputs in;
   in.preopImage = dir / "case/preop_t1.nrrd";
   in.preopLabels = dir / "case/preop_labels.nrrd";
   in.evidence.surface = dir / "case/exposed_cortex.vtp";
   in.intraopLabels = dir / "case/intraop_labels.nrrd";
   in.intraopImage = dir / "case/intraop_t1.nrrd";
+  return in;
+}
+}  // namespace
+
+TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTruth) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_register_synthetic";
+  const IntraopCase intraop = writeCase(dir, "default");
+  ASSERT_EQ(intraop.truth.solve.status, SolveStatus::Converged) << intraop.truth.solve.message;
+  const RegistrationInputs in = caseInputs(dir);
   RegistrationOptions o;
   o.figures = false;
   const RegistrationOutcome r = runRegistration(in, o, dir / "register");
@@ -124,19 +135,9 @@ TEST(RegisterSynthetic, DefaultCaseCentresOfGravityWithinHalfAMillimetreOfTheTru
 // loosely (half the true tumour shift), as the issue asks for stability here, not a target.
 TEST(RegisterSynthetic, LargePresetStaysStableAndReportsItsErrors) {
   const fs::path dir = fs::temp_directory_path() / "brainshift_register_synthetic_large";
-  fs::remove_all(dir);
-  const PhantomOptions po;
-  const PhantomCase preop = makePhantom(po);
-  writePhantomCase(preop, po, dir / "case");
-  const IntraopCase intraop = makeIntraopCase(po, preop, intraopPreset("large").intraop);
+  const IntraopCase intraop = writeCase(dir, "large");
   ASSERT_EQ(intraop.truth.solve.status, SolveStatus::Converged) << intraop.truth.solve.message;
-  writeIntraopCase(intraop, dir / "case");
-  RegistrationInputs in;
-  in.preopImage = dir / "case/preop_t1.nrrd";
-  in.preopLabels = dir / "case/preop_labels.nrrd";
-  in.evidence.surface = dir / "case/exposed_cortex.vtp";
-  in.intraopLabels = dir / "case/intraop_labels.nrrd";
-  in.intraopImage = dir / "case/intraop_t1.nrrd";
+  const RegistrationInputs in = caseInputs(dir);
   RegistrationOptions o;
   o.figures = false;
   const RegistrationOutcome r = runRegistration(in, o, dir / "register");

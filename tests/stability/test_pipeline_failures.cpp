@@ -3,6 +3,8 @@
 // status; bad input (conflicting or missing constraints, NaN/Inf images) is an InputError
 // naming the key or file, and the output directory gets nothing.
 #include <gtest/gtest.h>
+
+#include "../cli/cli_run.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -26,20 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(BRAINSHIFT_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using test::CliRun;
+using test::runCli;
 
 // A 10 mm cube (4³ cells) written as `dir`/cube.vtu, and a scene on it: bottom fixed, top
 // pressed 1 mm; tests patch one piece.

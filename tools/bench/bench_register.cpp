@@ -60,6 +60,11 @@ struct Run {
   int nodes = 0, tets = 0, iterations = 0;
   bench::CaseMetrics m;
   double refMeanMm = NAN, refP95Mm = NAN;  // |d − d_reference| over the brain voxels
+  double totalSeconds() const {  // sum of the report's stage times
+    double t = 0;
+    for (const auto& [k, v] : stage) t += v;
+    return t;
+  }
 };
 
 std::string str(double v, const char* fmt = "%g") {
@@ -243,8 +248,7 @@ int main(int argc, char** argv) {
       } else if (r.status.empty()) {
         r.status = "exit " + std::to_string(rc);
       }
-      double total = 0;
-      for (const auto& [k, v] : r.stage) total += v;
+      const double total = r.totalSeconds();
       const auto* tu = structure(r.m, "tumour");
       const auto* ve = structure(r.m, "ventricles");
       std::printf("%-26s %6d %8d %6d %7.2f %7.2f %7.0f %7.2f %7.2f %7.2f %7.3f %s\n", c.name.c_str(), c.threads,
@@ -261,8 +265,7 @@ int main(int argc, char** argv) {
          "tumour_hd95_mm,ventricles_hd95_mm,tumour_dice,ventricles_dice,field_err_mean_mm,field_err_p95_mm,"
          "ref_err_mean_mm,ref_err_p95_mm,tre_mean_mm,tre_max_mm\n";
     for (const Run& r : runs) {
-      double total = 0;
-      for (const auto& [k, v] : r.stage) total += v;
+      const double total = r.totalSeconds();
       const auto* tu = structure(r.m, "tumour");
       const auto* ve = structure(r.m, "ventricles");
       auto st = [&](const char* k) { return r.stage.count(k) ? r.stage.at(k) : NAN; };
@@ -284,8 +287,7 @@ int main(int argc, char** argv) {
          "tumour COG err mm | ventricles COG err mm | ventricles HD95 mm | field err mean / p95 mm | vs reference p95 mm |\n"
          "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const Run& r : runs) {
-      double total = 0;
-      for (const auto& [k, v] : r.stage) total += v;
+      const double total = r.totalSeconds();
       const auto* tu = structure(r.m, "tumour");
       const auto* ve = structure(r.m, "ventricles");
       t << "| " << r.c.group << " | " << str(r.c.sizeMm) << " mm, " << r.c.element << ", " << r.c.solver << ", "

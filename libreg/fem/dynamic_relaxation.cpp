@@ -80,8 +80,12 @@ double smoothRamp(double t) {
   return t * t * t * (10 + t * (-15 + 6 * t));
 }
 
-SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
-                                   const DynamicRelaxationOptions& opt) {
+namespace {
+// One dynamic-relaxation run (solveDynamicRelaxation); invertedOnRamp: it ended
+// InvertedElement during the load ramp.
+SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
+                  const DynamicRelaxationOptions& opt, bool& invertedOnRamp) {
+  invertedOnRamp = false;
   const auto tStart = Clock::now();
   SolveReport rep;
   const DofConstraints dofs = resolveBoundaryConditions(model, bc);
@@ -134,13 +138,14 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   estimateLambdaMax(opt.maxEigenIterations);
   lmin = lminGuess * lmax;
   hb = heavyBall(lmax, lmin, opt.timeStepScale);
-  // Ramp: one estimated lowest period, and slow enough that no prescribed node moves more
-  // than 2 % of the smallest element per step (the ramp's peak slope is 1.875).
+  // Ramp: rampPeriods estimated lowest periods, and slow enough that no prescribed node
+  // moves more than rampStepFraction of the smallest element per step (the ramp's peak
+  // slope is 1.875).
   const double maxPrescribed = dofs.value.cwiseAbs().maxCoeff();
   const int loadSteps =
       opt.loadSteps > 0 ? opt.loadSteps
-                        : std::clamp(std::max(static_cast<int>(2 * M_PI / std::sqrt(lmin / lmax)),
-                                              static_cast<int>(std::ceil(1.875 * maxPrescribed / (0.02 * hMin)))),
+                        : std::clamp(std::max(static_cast<int>(opt.rampPeriods * 2 * M_PI / std::sqrt(lmin / lmax)),
+                                              static_cast<int>(std::ceil(1.875 * maxPrescribed / (opt.rampStepFraction * hMin)))),
                                      50, 20000);
   rep.timings.push_back({"setup", since(tStart)});
 
@@ -152,6 +157,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   long relaxSteps = 0;
   double err = INFINITY, prevMaxDu = 0;
   double firstBound = 0;  // first finite error bound after the ramp (progress only)
+  double shown = 0;       // largest fraction done reported so far
   // max|r| over free, non-contact DOFs / max(|f_ext|, |reaction|): the convergence check's
   // second half (contact DOFs carry the skull's reaction, which r does not include).
   Eigen::Matrix3Xd balanceMask = freeMask;
@@ -184,18 +190,15 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
     const ForceCheck chk = model.internalForce(u, f, ws);
     // An instability under an estimated λmax may be an estimate too low: restart from the
     // last checkpoint with λmax doubled (up to the rigorous bound) before reporting it.
-    auto backOff = [&] {
-      if (lmax >= 1.0) return false;
-      lmax = std::min(1.0, 2 * lmax);
-      if (lmax >= 1.0) {
-        // At the rigorous bound: start over exactly as without the estimate.
-        u.setZero();
-        model.stiffnessBound(u, rho);
-        nodalMasses(model, rho, mass);
-        invMass = mass.cwiseInverse();
-        checkpoint = lastChecked = u;
-        checkpointStep = 0;
-      }
+    auto startOver = [&] {  // from u = 0 with masses from the rigorous bound there
+      u.setZero();
+      model.stiffnessBound(u, rho);
+      nodalMasses(model, rho, mass);
+      invMass = mass.cwiseInverse();
+      checkpoint = lastChecked = u;
+      checkpointStep = 0;
+    };
+    auto replay = [&] {  // from the checkpoint, with the iteration's memory cleared
       lmin = lminGuess * lmax;
       hb = heavyBall(lmax, lmin, opt.timeStepScale);
       u = checkpoint;
@@ -207,6 +210,14 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
       growth = below = window = 0;
       num = den = 0;
       prevMaxDu = 0;
+    };
+    // An instability under an estimated λmax may be an estimate too low: restart from the
+    // last checkpoint with λmax doubled (up to the rigorous bound) before reporting it.
+    auto backOff = [&] {
+      if (lmax >= 1.0) return false;
+      lmax = std::min(1.0, 2 * lmax);
+      if (lmax >= 1.0) startOver();  // at the rigorous bound: exactly as without the estimate
+      replay();
       ++backoffs;
       if (opt.verbose) std::fprintf(stderr, "DR step %d: unstable, lambda_max raised to %.3g\n", n, lmax);
       return true;
@@ -222,10 +233,12 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
                          ? ", a contact node" : "");
       }
       // An inversion reached by an oscillating blow-up (large, growing, sign-flipping
-      // steps) is a divergence; otherwise the load itself inverts the element.
-      // Under an estimated λmax any inversion may be a fast blow-up: retry first.
+      // steps) is a divergence; otherwise the load itself (or a ramp too fast for the
+      // model) inverts the element. Under an estimated λmax any inversion may be a fast
+      // blow-up: retry first.
       if (backOff()) continue;
       const bool blowUp = growth >= 2 || (growth >= 1 && prevMaxDu > 0.1 * hMin);
+      invertedOnRamp = n < loadSteps;
       status = blowUp ? SolveStatus::Diverged : SolveStatus::InvertedElement;
       rep.invertedElement = chk.invertedElement;
       rep.invertedPosition = centroid(model, chk.invertedElement);
@@ -354,7 +367,7 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
         const double span = std::log(firstBound / (opt.tolerance / opt.safetyFactor));
         done = 0.3 + 0.7 * std::clamp(span > 0 ? std::log(firstBound / err) / span : 1.0, 0.0, 1.0);
       }
-      opt.progress(done);
+      opt.progress(shown = std::max(shown, done));  // the bound may rise again: never show less done
     }
     if (opt.verbose && opt.recheckInterval > 0 && n > 0 && n % opt.recheckInterval == 0)
       std::fprintf(stderr, "DR step %d: max|du| %.3e mm, bound %.3e mm, lambda_min %.3e, residual %.3e uN\n", n, maxDu,
@@ -388,6 +401,33 @@ SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryCondition
   rep.message = os.str();
   if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
   return rep;
+}
+}  // namespace
+
+SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
+                                   const DynamicRelaxationOptions& opt) {
+  bool invertedOnRamp = false;
+  double reported = 0;  // the last fraction done reported, so that a second run carries on from it
+  DynamicRelaxationOptions first = opt;
+  if (opt.progress) first.progress = [&](double f) { opt.progress(reported = f); };
+  SolveReport rep = relax(model, bc, u, first, invertedOnRamp);
+  if (!invertedOnRamp || opt.loadSteps > 0 || rep.iterations >= opt.maxIterations) return rep;
+  // An element inverted on the automatic ramp may be one the ramp moved faster than the
+  // model can follow (slivers, whose size overstates their height): once more with a ramp
+  // five times slower per step and four times longer in lowest periods.
+  DynamicRelaxationOptions slower = opt;
+  slower.rampStepFraction /= 5;
+  slower.rampPeriods *= 4;
+  slower.maxIterations = opt.maxIterations - rep.iterations;  // one step budget for both runs
+  if (opt.progress) slower.progress = [&](double f) { opt.progress(reported + (1 - reported) * f); };
+  if (opt.verbose) std::fprintf(stderr, "DR: element inverted on the load ramp; again with a slower ramp\n");
+  SolveReport again = relax(model, bc, u, slower, invertedOnRamp);
+  again.iterations += rep.iterations;
+  for (std::size_t i = 0; i < again.timings.size() && i < rep.timings.size(); ++i)
+    again.timings[i].seconds += rep.timings[i].seconds;
+  again.message += " (second run, slower ramp: the first inverted element " + std::to_string(rep.invertedElement) +
+                   " on its ramp after " + std::to_string(rep.iterations) + " steps)";
+  return again;
 }
 
 }  // namespace brainshift

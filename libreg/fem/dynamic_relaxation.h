@@ -15,7 +15,14 @@ namespace brainshift {
 struct DynamicRelaxationOptions {
   double tolerance = 0.01;    ///< mm: stop when the bound ρ/(1−ρ)·max|Δu| stays below this
   int maxIterations = 200000; ///< step budget, load ramp included
-  int loadSteps = 0;          ///< steps of the 10t³−15t⁴+6t⁵ load ramp; 0 = one estimated lowest period
+  int loadSteps = 0;          ///< steps of the 10t³−15t⁴+6t⁵ load ramp; 0 = from the two rules below
+  /// Automatic ramp (loadSteps = 0): no prescribed node moves more than this × the
+  /// smallest element size per step ...
+  double rampStepFraction = 0.1;
+  /// ... and the ramp lasts at least this many estimated lowest periods. The relaxation
+  /// after the ramp damps what a short ramp excites; on the registration and craniotomy
+  /// benchmarks 0.1 / 0.25 took 35 % / 14 % fewer steps than 0.02 / 1 (docs/benchmarks.md).
+  double rampPeriods = 0.25;
   int convergedSteps = 10;    ///< consecutive steps the bound must stay below tolerance
   double safetyFactor = 1.5;  ///< stop when safetyFactor × bound < tolerance (the bound assumes one dominant mode)
   /// ... and when the out-of-balance force at free, non-contact DOFs is at most this × the
@@ -53,7 +60,9 @@ struct DynamicRelaxationOptions {
 /// still go unstable (or invert an element, or go non-finite) it restarts from the last
 /// checkpoint with λmax doubled, up to the rigorous bound. λmin is re-estimated from the Rayleigh
 /// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed
-/// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay.
+/// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay; an
+/// element inverted on the automatic ramp starts the solve over with a ramp 5× slower per
+/// step and 4× longer in periods (once; the message says so).
 /// Stop: safetyFactor·ρ/(1−ρ)·max|Δu| < tolerance for convergedSteps steps after the ramp,
 /// with ρ the larger of the observed decay rate of max|Δu| and the theoretical rate √β,
 /// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|).

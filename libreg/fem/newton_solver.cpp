@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -30,9 +31,21 @@ class SparseSolver {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (!useLdlt_) {
       if (!llt_) {
-        llt_ = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>();
+        // Supernodal for large factors. Simplicial when CHOLMOD's own rule says so (flops /
+        // nnz(L) below supernodal_switch, which Eigen's supernodal wrapper bypasses) or
+        // when the factorisation is small (< 1e8 flops, tens of ms simplicial): there the
+        // many small BLAS calls of the supernodal method cost more than the flops, and
+        // their threads far more when other processes compete for the cores.
+        llt_ = std::make_unique<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower>>();
         llt_->cholmod().print = 0;  // "not positive definite" is an expected outcome here
+        llt_->setMode(Eigen::CholmodSupernodalLLt);
         llt_->analyzePattern(K);
+        const cholmod_common& cm = llt_->cholmod();
+        simplicial_ = cm.fl < 1e8 || cm.fl < cm.supernodal_switch * cm.lnz;
+        if (simplicial_) {
+          llt_->setMode(Eigen::CholmodSimplicialLLt);
+          llt_->analyzePattern(K);
+        }
       }
       llt_->factorize(K);
       if (llt_->info() == Eigen::Success) {
@@ -78,7 +91,9 @@ class SparseSolver {
   void preferCholesky() { useLdlt_ = false; }
   const char* name() const {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
-    return usedLdlt_ ? "CHOLMOD supernodal LLT + SimplicialLDLT fallback" : "CHOLMOD supernodal LLT";
+    const char* llt = simplicial_ ? "CHOLMOD simplicial LLT" : "CHOLMOD supernodal LLT";
+    if (!usedLdlt_) return llt;
+    return simplicial_ ? "CHOLMOD simplicial LLT + SimplicialLDLT fallback" : "CHOLMOD supernodal LLT + SimplicialLDLT fallback";
 #else
     return "SimplicialLDLT";
 #endif
@@ -86,10 +101,11 @@ class SparseSolver {
 
  private:
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
-  std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> llt_;
+  std::unique_ptr<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower>> llt_;
 #endif
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
   bool ldltAnalyzed_ = false, lastLlt_ = false, usedLdlt_ = false, useLdlt_ = false, shifted_ = false;
+  bool simplicial_ = false;
   int shifts_ = 0;
 };
 
@@ -112,26 +128,44 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   ForceWorkspace ws = model.makeWorkspace();
   Eigen::Matrix3Xd f(3, N), fp(3, N), fm(3, N);
   Timers tm;
+  const double extent = (model.referencePositions().rowwise().maxCoeff() - model.referencePositions().rowwise().minCoeff()).maxCoeff();
+  // Absolute force floor: the nodal force of a 1e-6 strain on a typical element, so that a
+  // problem with no load at all is recognised as converged.
+  double modulus = 0;
+  for (const auto& r : model.regions()) modulus = std::max(modulus, smallStrainModuli(r.material).pWave());
+  const double hTypical = std::cbrt(model.elementVolume(model.elementCount() / 2));
+  const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
   rep.timings.push_back({"setup", since(tStart)});
 
   // --- frictionless contact: penalty + augmented Lagrangian multipliers -------------
+  // The active set is frozen within Newton iterations (the inner problem is smooth, so
+  // Newton converges quadratically instead of chattering as nodes enter and leave it) and
+  // re-detected between them, together with the multiplier updates.
   const ContactConstraint& contact = opt.contact;
   const int nc = contact.surface ? static_cast<int>(contact.nodes.size()) : 0;
   std::vector<double> mult(static_cast<std::size_t>(nc), 0.0);  // λ_i, µN
-  double kPenalty = 0;                                           // µN/mm
+  std::vector<char> active(static_cast<std::size_t>(nc), 0);
+  const double kPenalty = opt.contactPenalty * modulus * hTypical;  // µN/mm
   const Eigen::Matrix3Xd& X0 = model.referencePositions();
-  auto contactPressure = [&](int k, const Eigen::Matrix3Xd& x, SurfaceQuery& q) {
+  // Residual floor of the penalty forces: k g_i is computed from positions of size |x|
+  // (LPS coordinates, often ~100 mm), so it carries a round-off of ~k ε |x| — above
+  // residualTolerance × (loads, reactions) once k is large, and no iteration can go below it.
+  // (Its displacement equivalent, ε |x|, is far below displacementTolerance.)
+  const double contactRoundoff =
+      nc > 0 ? 16 * std::numeric_limits<double>::epsilon() * kPenalty * (X0.cwiseAbs().maxCoeff() + extent) : 0.0;
+  auto query = [&](int k, const Eigen::Matrix3Xd& x) {
     const int i = contact.nodes[k];
-    q = contact.surface->query(X0.col(i) + x.col(i));
-    return std::max(0.0, mult[k] + kPenalty * q.signedDistance);
+    return contact.surface->query(X0.col(i) + x.col(i));
   };
+  // Normal force λ_i + k g_i of an active node (negative while it pulls on the surface).
+  auto contactPressure = [&](int k, const SurfaceQuery& q) { return mult[k] + kPenalty * q.signedDistance; };
   auto force = [&](const Eigen::Matrix3Xd& x, Eigen::Matrix3Xd& out) {
     const auto t0 = Clock::now();
     const ForceCheck c = model.internalForce(x, out, ws);
-    SurfaceQuery q;
     for (int k = 0; k < nc; ++k) {
-      const double p = contactPressure(k, x, q);
-      if (p > 0) out.col(contact.nodes[k]) += p * q.normal;
+      if (!active[k]) continue;
+      const SurfaceQuery q = query(k, x);
+      out.col(contact.nodes[k]) += contactPressure(k, q) * q.normal;
     }
     tm.force += since(t0);
     return c;
@@ -147,12 +181,33 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     for (int i = 0; i < ndof; ++i)
       if (freeOf[i] >= 0) x.data()[i] += s * d[freeOf[i]];
   };
+  // Second-order correction of a Newton step on the active contact nodes: x = u + s δu
+  // moves node i along the tangent plane at u, which on a curved surface changes its gap by
+  // O(|δu|²) (Δs²/2R on a radius R) beyond the linear prediction g(u) + s n·δu_i; put the
+  // node back to its predicted gap along the normal. With the penalty k that curvature
+  // error would cost k Δs²/2R of force; with the correction Newton keeps its quadratic
+  // convergence while nodes slide over curved parts of the surface. (No-op on flat parts.)
+  auto followSurface = [&](Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& from) {
+    for (int k = 0; k < nc; ++k) {
+      if (!active[k]) continue;
+      const int i = contact.nodes[k];
+      const SurfaceQuery q0 = query(k, from);
+      const SurfaceQuery q = query(k, x);
+      const double predicted = q0.signedDistance + q0.normal.dot(x.col(i) - from.col(i));
+      // along the distance gradient (x − c)/g where the closest point c is well defined (at
+      // an edge or vertex of a faceted surface it differs from the pseudo-normal), so that g
+      // changes by exactly the correction
+      const Eigen::Vector3d d = X0.col(i) + x.col(i) - q.closest;
+      const Eigen::Vector3d n = d.norm() > 1e-6 * hTypical ? Eigen::Vector3d(d / q.signedDistance) : q.normal;
+      x.col(i) -= (q.signedDistance - predicted) * n;
+    }
+  };
   auto energy = [&](double lam, const Eigen::Matrix3Xd& x) {
     double e = model.strainEnergy(x) - lam * (dofs.load.array() * x.array()).sum();
-    SurfaceQuery q;
     for (int k = 0; k < nc; ++k) {
-      const double p = contactPressure(k, x, q);
-      e += p * p / (2 * kPenalty);
+      if (!active[k]) continue;
+      const double g = query(k, x).signedDistance;
+      e += mult[k] * g + 0.5 * kPenalty * g * g;  // ∫ (λ + k g) dg: the force above is its gradient
     }
     return e;
   };
@@ -160,19 +215,33 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   auto factorAt = [&](const Eigen::Matrix3Xd& x) {
     auto t0 = Clock::now();
     T.assemble(x);
-    // contact: k n nᵀ on the free DOFs of active nodes (lower triangle; the node's 3×3
-    // block is in the pattern)
+    // contact: the Hessian of λ g + k g²/2 on the free DOFs of active nodes,
+    //   k n nᵀ + (λ + k g) ∂n/∂x,
+    // the second term (the surface's curvature, e.g. −(λ + k g)/R tangentially on a convex
+    // obstacle of radius R) by central differences of n, symmetrised and projected on the
+    // tangent plane (∇²g n = 0). Without it Newton converges only linearly while a loaded
+    // node slides over a curved surface. Lower triangle; the node's 3×3 block is in the pattern.
     Eigen::SparseMatrix<double> Kc;
     if (nc > 0) {
       Kc = T.matrix();
-      SurfaceQuery q;
+      const double delta = 1e-2 * hTypical;  // mm: smooths the jumps of a faceted surface's normal
       for (int k = 0; k < nc; ++k) {
-        if (!(contactPressure(k, x, q) > 0)) continue;
+        if (!active[k]) continue;
         const int i = contact.nodes[k];
+        const Eigen::Vector3d xi = X0.col(i) + x.col(i);
+        const SurfaceQuery q = contact.surface->query(xi);
+        Eigen::Matrix3d dn;
+        for (int j = 0; j < 3; ++j) {
+          const Eigen::Vector3d e = delta * Eigen::Vector3d::Unit(j);
+          dn.col(j) = (contact.surface->query(xi + e).normal - contact.surface->query(xi - e).normal) / (2 * delta);
+        }
+        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - q.normal * q.normal.transpose();
+        const Eigen::Matrix3d Kn = kPenalty * q.normal * q.normal.transpose() +
+                                   contactPressure(k, q) * P * (0.5 * (dn + dn.transpose())) * P;
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) {
             const int fa = freeOf[3 * i + a], fb = freeOf[3 * i + b];
-            if (fa >= 0 && fb >= 0 && fa >= fb) Kc.coeffRef(fa, fb) += kPenalty * q.normal[a] * q.normal[b];
+            if (fa >= 0 && fb >= 0 && fa >= fb) Kc.coeffRef(fa, fb) += Kn(a, b);
           }
       }
     }
@@ -191,29 +260,35 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     tm.solve += since(t0);
     return x;
   };
-  const double extent = (model.referencePositions().rowwise().maxCoeff() - model.referencePositions().rowwise().minCoeff()).maxCoeff();
-  // Absolute force floor: the nodal force of a 1e-6 strain on a typical element, so that a
-  // problem with no load at all is recognised as converged.
-  double modulus = 0;
-  for (const auto& r : model.regions()) modulus = std::max(modulus, smallStrainModuli(r.material).pWave());
-  const double hTypical = std::cbrt(model.elementVolume(model.elementCount() / 2));
-  const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
-  kPenalty = opt.contactPenalty * modulus * hTypical;
   int contactUpdates = 0, activeNodes = 0;
   double penetration = 0;
-  // After a converged step: largest penetration; updates the multipliers when it is above
-  // the tolerance (returns true when the step is accepted).
+  // After a converged Newton solve (the active set frozen): a node that penetrates more
+  // than the tolerance joins the active set; an active node whose force λ + k g would pull
+  // on the surface leaves it (λ = 0). The step is accepted (true) when the set is unchanged
+  // and max g ≤ contactTolerance; otherwise λ_i ← λ_i + k g_i on the active nodes and Newton
+  // iterates again.
   auto contactAccepted = [&](const Eigen::Matrix3Xd& x) {
     penetration = 0;
-    activeNodes = 0;
-    SurfaceQuery q;
-    std::vector<double> p(static_cast<std::size_t>(nc));
+    bool changed = false;
+    std::vector<double> p(static_cast<std::size_t>(nc), 0.0);
     for (int k = 0; k < nc; ++k) {
-      p[k] = contactPressure(k, x, q);
+      const SurfaceQuery q = query(k, x);
       penetration = std::max(penetration, q.signedDistance);
-      activeNodes += p[k] > 0;
+      if (active[k]) {
+        p[k] = contactPressure(k, q);
+        if (p[k] < 0) {
+          active[k] = 0;
+          p[k] = 0;
+          changed = true;
+        }
+      } else if (q.signedDistance > opt.contactTolerance) {
+        active[k] = 1;
+        p[k] = contactPressure(k, q);
+        changed = true;
+      }
     }
-    if (penetration <= opt.contactTolerance) return true;
+    activeNodes = static_cast<int>(std::count(active.begin(), active.end(), 1));
+    if (!changed && penetration <= opt.contactTolerance) return true;
     mult = p;
     ++contactUpdates;
     return false;
@@ -227,6 +302,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     const double target = std::min(1.0, lam + dlam);
     const Eigen::Matrix3Xd uStart = u;
     const std::vector<double> multStart = mult;
+    const std::vector<char> activeStart = active;
     bool ok = true, converged = false;
     inverted = -1;  // an element that inverted in a trial state of this attempt
     solver.preferCholesky();
@@ -266,6 +342,30 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
           inverted = chk.invertedElement;
         }
       }
+      // Nodes the predictor moved through the surface are put back onto it (their closest
+      // point) and are active from the first iteration: Newton then starts near the
+      // constraint instead of from penalty forces k g far beyond the loads. A predictor that
+      // carried a node deeper than half an element into the surface (g_i + n_i·Δx_i with g_i,
+      // n_i at the start of the step) cuts the step instead: the closest point may then lie
+      // on the far side of a thin obstacle. (Sliding along the surface is not limited.)
+      bool projected = false;
+      for (int k = 0; ok && k < nc; ++k) {
+        const int i = contact.nodes[k];
+        const SurfaceQuery q = query(k, u);
+        if (q.signedDistance <= opt.contactTolerance) continue;
+        const SurfaceQuery q0 = query(k, uStart);
+        ok = active[k] || q0.normal.dot(u.col(i) - uStart.col(i)) + q0.signedDistance <= 0.5 * hTypical;
+        u.col(i) = q.closest - X0.col(i);
+        active[k] = 1;
+        projected = true;
+      }
+      if (ok && projected) {
+        chk = force(u, f);
+        if (chk.invertedElement >= 0 || !f.allFinite()) {
+          ok = false;
+          inverted = chk.invertedElement;
+        }
+      }
     } else if (chk.invertedElement >= 0) {
       inverted = chk.invertedElement;
     }
@@ -276,7 +376,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         double scale = std::max(target * dofs.load.cwiseAbs().maxCoeff(), f.cwiseAbs().maxCoeff());
         scale = std::max(scale, forceFloor);
         lastR = r.size() ? r.cwiseAbs().maxCoeff() : 0.0;
-        if (lastR <= opt.residualTolerance * scale && (it > 0 || lastR <= 1e-13 * scale) &&
+        if (lastR <= std::max(opt.residualTolerance * scale, contactRoundoff) && (it > 0 || lastR <= 1e-13 * scale) &&
             (lastDu <= opt.displacementTolerance || lastR <= 1e-13 * scale)) {
           converged = true;
           break;
@@ -297,6 +397,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         const double slope = -r.dot(du);
         Eigen::Matrix3Xd trial = u;
         addFree(trial, du, 1.0);
+        followSurface(trial, u);
         chk = force(trial, f);
         if (chk.invertedElement >= 0) inverted = chk.invertedElement;
         bool accepted = chk.invertedElement < 0 && f.allFinite() && residual(target, f).norm() < r.norm();
@@ -308,6 +409,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
               s *= 0.5;
               trial = u;
               addFree(trial, du, s);
+              followSurface(trial, u);
               chk = force(trial, f);
             }
             if (chk.invertedElement >= 0) inverted = chk.invertedElement;
@@ -347,6 +449,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     } else {
       u = uStart;
       mult = multStart;
+      active = activeStart;
       dlam *= 0.5;
       if (dlam < opt.minLoadIncrement) {
         // Failing because trial states invert elements: the load drives an element to inversion.

@@ -30,16 +30,20 @@ struct NewtonOptions {
 ///   K_ff(u) δu = f_ext,f(λ) − f_int,f(u),   u ← u + s δu
 /// with s from a backtracking line search on the total potential energy (Armijo). A step
 /// that fails (no convergence, inversion, failed factorization) is retried with half the
-/// increment. K is factorised with CHOLMOD's supernodal Cholesky, falling back to
-/// Eigen's SimplicialLDLT when K is not positive definite. The returned u is always
-/// finite: the last converged load step on failure.
+/// increment. K is factorised with CHOLMOD's Cholesky (supernodal for large factors,
+/// simplicial for small ones), falling back to Eigen's SimplicialLDLT when K is not positive
+/// definite. The returned u is always finite: the last converged load step on failure.
 ///
 /// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
 /// distance of contact node i outside the surface (normal n_i at the closest point) and
-/// multiplier λ_i ≥ 0, the node carries p_i = max(0, λ_i + k g_i) along n_i, i.e. the energy
-/// gains Σ p_i²/(2k) and K gains k n_i n_iᵀ on active nodes — the active set is re-detected
-/// at every evaluation. After each converged load step λ_i ← p_i until max g ≤
-/// contactTolerance; p_i ≥ 0 by construction, so no active node pulls on the surface.
+/// multiplier λ_i ≥ 0, an active node carries p_i = λ_i + k g_i along n_i, i.e. the energy
+/// gains λ_i g_i + k g_i²/2 and K gains k n_i n_iᵀ + p_i ∂n_i/∂x (the surface curvature).
+/// The active set is frozen during Newton iterations and re-detected after they converge:
+/// nodes with g_i > contactTolerance join it, nodes with p_i < 0 (pulling on the surface)
+/// leave it; then λ_i ← p_i, until the set is unchanged and max g ≤ contactTolerance.
+/// Nodes the predictor pushes through the surface are put back onto it; a predictor that
+/// could carry a node more than half an element deep cuts the load step (a thin obstacle
+/// could be passed through).
 SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                         const NewtonOptions& options = {});
 

@@ -162,8 +162,6 @@ TEST(RetractorIndentation, OgdenBlockUnderRigidBladeConvergesWithoutPenetration)
 
 // The same scene by Newton with augmented-Lagrangian contact must agree with DR.
 TEST(RetractorIndentation, NewtonWithContactAgreesWithDynamicRelaxation) {
-  GTEST_SKIP() << "fem/newton_solver.cpp: AL contact on this blade ends Diverged at load 0.0625 (increments >= 1e-2; "
-                  "with the default 1e-4 it crawls, load 0.1 after 25 s)";
   const RetractorScene s;
   NewtonOptions no;
   no.contact = {&s.blade, s.top};
@@ -173,6 +171,8 @@ TEST(RetractorIndentation, NewtonWithContactAgreesWithDynamicRelaxation) {
   Eigen::Matrix3Xd un, ud;
   const SolveReport rn = solveNewton(s.model, s.bc, un, no);
   const SolveReport rd = solveDynamicRelaxation(s.model, s.bc, ud, o);
+  std::printf("retractor, Newton: %s; deepest contact node %.2g mm, Newton vs DR %.2g mm\n", rn.message.c_str(),
+              s.deepest(un), maxNodalDifference(ud, un));
   ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
   ASSERT_EQ(rd.status, SolveStatus::Converged) << rd.message;
   EXPECT_LE(s.deepest(un), no.contactTolerance);

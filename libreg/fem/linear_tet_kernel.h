@@ -16,13 +16,7 @@
 
 namespace brainshift::kernel {
 
-/// P = F S(FᵀF) for models without a hot-loop function (Ogden: eigen-decomposition).
-inline void pk1(const Ogden& m, const double* F, double* P) {
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Fm(F);
-  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Pm(P);
-  const Eigen::Matrix3d Fc = Fm;
-  Pm = Fc * m.stress(Fc.transpose() * Fc);
-}
+/// P = F S(FᵀF): every kernel material has an inline hot-loop pk1 (row-major F, P).
 template <class Mat>
 BRAINSHIFT_ALWAYS_INLINE void pk1(const Mat& m, const double* F, double* P) {
   m.pk1(F, P);
@@ -197,6 +191,36 @@ void linearForces(const Mat& mat, double kappa, const LinearTetData& g, int begi
       }
     }
   }
+}
+
+/// Ogden: dispatch on the term count once per range, so that the element loop runs the
+/// branch-free Ogden::Fixed<N> kernel and vectorises (with a per-element branch on the count
+/// it would not: GCC does not unswitch loops this large). More terms: Ogden::pk1 per element.
+struct OgdenAnyTerms {
+  const Ogden* model;
+  void pk1(const double* F, double* P) const { model->pk1(F, P); }
+};
+template <bool kAveraged>
+void ogdenLinearForces(const Ogden& mat, double kappa, const LinearTetData& g, int begin, int end, const double* u,
+                       double* f, double* fOut, const double* slotJ, RangeCheck& chk) {
+  if (mat.terms.size() == 1)
+    linearForces<Ogden::Fixed<1>, kAveraged>(mat.fixed<1>(), kappa, g, begin, end, u, f, fOut, slotJ, chk);
+  else if (mat.terms.size() == 2)
+    linearForces<Ogden::Fixed<2>, kAveraged>(mat.fixed<2>(), kappa, g, begin, end, u, f, fOut, slotJ, chk);
+  else
+    linearForces<OgdenAnyTerms, kAveraged>(OgdenAnyTerms{&mat}, kappa, g, begin, end, u, f, fOut, slotJ, chk);
+}
+template <>
+inline void linearForces<Ogden, true>(const Ogden& mat, double kappa, const LinearTetData& g, int begin, int end,
+                                      const double* __restrict u, double* __restrict f, double* __restrict fOut,
+                                      const double* __restrict slotJ, RangeCheck& chk) {
+  ogdenLinearForces<true>(mat, kappa, g, begin, end, u, f, fOut, slotJ, chk);
+}
+template <>
+inline void linearForces<Ogden, false>(const Ogden& mat, double kappa, const LinearTetData& g, int begin, int end,
+                                       const double* __restrict u, double* __restrict f, double* __restrict fOut,
+                                       const double* __restrict slotJ, RangeCheck& chk) {
+  ogdenLinearForces<false>(mat, kappa, g, begin, end, u, f, fOut, slotJ, chk);
 }
 
 }  // namespace brainshift::kernel

@@ -98,6 +98,15 @@ Eigen::Matrix3d Ogden::stress(const Eigen::Matrix3d& C) const {
   return splitStress(k, fictitious(terms, k.Cbar, false).Sbar, kappa);
 }
 
+void Ogden::pk1(const double* F, double* P) const {
+  if (terms.size() == 1) return fixed<1>().pk1(F, P);
+  if (terms.size() == 2) return fixed<2>().pk1(F, P);
+  using RowMajor = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  const Eigen::Matrix3d Fm = Eigen::Map<const RowMajor>(F);
+  Eigen::Map<RowMajor> Pm(P);
+  Pm = Fm * stress(Fm.transpose() * Fm);
+}
+
 Matrix6d Ogden::tangent(const Eigen::Matrix3d& C) const {
   const SplitKinematics k = splitKinematics(C);
   const IsoParts f = fictitious(terms, k.Cbar, true);

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "materials/ogden_kernel.h"
 #include "materials/voigt.h"
 
 namespace brainshift {
@@ -26,7 +27,8 @@ struct OgdenTerm {
 ///
 /// (c_i, n_i eigenpairs of C̄, g[·,·] the divided difference, equal to g′ on coincident
 /// eigenvalues — so F = I and uniaxial λ₂ = λ₃ are regular points), then S and ℂ follow
-/// from isochoric_split.h. Incompressible uniaxial tension:
+/// from isochoric_split.h. Element loops evaluate S̄ without eigenvectors, as a quadratic
+/// in dev C̄ (Fixed, ogden_kernel.h). Incompressible uniaxial tension:
 ///   P₁₁ = Σ_p (2μ_p/α_p) (λ^(α_p − 1) − λ^(−α_p/2 − 1)).
 /// Seed brain tissue (0.006 1/s): E ≈ 1200 Pa, μ = E/3 = 400 Pa, α = −4.7.
 struct Ogden {
@@ -48,6 +50,35 @@ struct Ogden {
   /// Isochoric parts only (used by the viscoelastic model): S_iso and ℂ_iso.
   Eigen::Matrix3d isochoricStress(const Eigen::Matrix3d& C) const;
   Matrix6d isochoricTangent(const Eigen::Matrix3d& C) const;
+
+  /// Hot-loop form with exactly N terms: branch-free, libm-free P = F S (ogden_kernel.h).
+  /// Element loops pick it once per region by the term count (linear_tet_kernel.h).
+  template <int N>
+  struct Fixed {
+    double w[N];   ///< 2μ_p/α_p, Pa
+    double k[N];   ///< α_p/2 − 1
+    double kappa;  ///< κ, Pa
+    /// P = F S from F (row-major 3×3, det F > 0).
+    BRAINSHIFT_ALWAYS_INLINE void pk1(const double* F, double* P) const { ogden_kernel::pk1<N>(w, k, kappa, F, P); }
+  };
+  /// This model as a Fixed<N> (precondition: N == terms.size()).
+  template <int N>
+  Fixed<N> fixed() const;
+
+  /// P = F S from F (row-major 3×3, det F > 0): Fixed<1> or Fixed<2> for one or two terms,
+  /// else F S(FᵀF) through the eigen-decomposition.
+  void pk1(const double* F, double* P) const;
 };
+
+template <int N>
+Ogden::Fixed<N> Ogden::fixed() const {
+  Fixed<N> f;
+  for (int p = 0; p < N; ++p) {
+    f.w[p] = 2.0 * terms[p].mu / terms[p].alpha;
+    f.k[p] = 0.5 * terms[p].alpha - 1.0;
+  }
+  f.kappa = kappa;
+  return f;
+}
 
 }  // namespace brainshift

@@ -6,6 +6,7 @@
 // Prints tables and writes CSV. Usage:
 //   bench_fem_force [--cells 22] [--passes 60] [--csv bench_fem_force.csv]
 //                   [--solve-csv bench_fem_solve.csv] [--solve-sizes 4,3] [--newton 0|1]
+//                   [--materials NAME,...]   (--solve-sizes "" skips the solve)
 #include <omp.h>
 
 #include <chrono>
@@ -38,7 +39,14 @@ const char* formulationName(TetFormulation f) {
 
 int main(int argc, char** argv) {
   int cells = 22, passes = 60, newton = 0;
-  std::string csv = "bench_fem_force.csv", solveCsv = "bench_fem_solve.csv", solveSizes = "4,3";
+  std::string csv = "bench_fem_force.csv", solveCsv = "bench_fem_solve.csv", solveSizes = "4,3", only;
+  if (argc == 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
+    std::printf(
+        "usage: bench_fem_force [--cells 22] [--passes 60] [--csv FILE] [--solve-csv FILE]\n"
+        "                       [--solve-sizes 4,3 (\"\" = no solve)] [--newton 0|1] [--materials NAME,...]\n"
+        "materials: neo-Hookean, bi-modular, Ogden, Ogden-2-term (default: all)\n");
+    return 0;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--cells")) cells = std::stoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--passes")) passes = std::stoi(argv[i + 1]);
@@ -46,6 +54,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--solve-csv")) solveCsv = argv[i + 1];
     else if (!std::strcmp(argv[i], "--solve-sizes")) solveSizes = argv[i + 1];
     else if (!std::strcmp(argv[i], "--newton")) newton = std::stoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--materials")) only = "," + std::string(argv[i + 1]) + ",";
     else { std::fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
   }
   BoxMeshOptions o;
@@ -62,8 +71,10 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<std::string, Material>> materials{
       {"neo-Hookean", NeoHookean::fromYoungPoisson(3000, 0.49)},
       {"bi-modular", Bimodular::fromYoungPoisson(1800, 900, 0.49)},
-      {"Ogden", Ogden::fromYoungPoisson(1200, -4.7, 0.49)}};
-  for (const auto& [name, mat] : materials)
+      {"Ogden", Ogden::fromYoungPoisson(1200, -4.7, 0.49)},
+      {"Ogden-2-term", Ogden({{300, -4.7}, {100, 2.0}}, 1200 / (3 * 0.02))}};
+  for (const auto& [name, mat] : materials) {
+    if (!only.empty() && only.find("," + name + ",") == std::string::npos) continue;
     for (TetFormulation f : {TetFormulation::Linear, TetFormulation::NodalAveragedPressure, TetFormulation::Quadratic})
       for (int threads = 1; threads <= maxThreads; threads *= 2) {
         const FeModel model(mesh, {{1, mat, 1e-6}}, {f, threads});
@@ -72,8 +83,7 @@ int main(int argc, char** argv) {
         std::normal_distribution<double> N01;
         for (int i = 0; i < u.size(); ++i) u.data()[i] = 0.02 * N01(rng);
         ForceWorkspace ws = model.makeWorkspace();
-        const bool slow = f == TetFormulation::Quadratic || name == "Ogden";
-        const int n = slow ? std::max(3, passes / 10) : passes;
+        const int n = f == TetFormulation::Quadratic ? std::max(3, passes / 10) : passes;
         for (int w = 0; w < 3; ++w) model.internalForce(u, force, ws);
         const auto t0 = std::chrono::steady_clock::now();
         for (int p = 0; p < n; ++p) model.internalForce(u, force, ws);
@@ -83,6 +93,7 @@ int main(int argc, char** argv) {
         out << name << ',' << formulationName(f) << ',' << threads << ',' << mesh.tetCount() << ',' << ns << ','
             << s * 1e3 << '\n';
       }
+  }
   std::printf("\nCSV written to %s\n", csv.c_str());
 
   // --- craniotomy-like solve on an 88 × 88 × 64 mm box --------------------------------

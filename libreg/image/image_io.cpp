@@ -9,6 +9,8 @@
 
 #include <zlib.h>
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -144,6 +146,41 @@ Image<T> readAs(const std::filesystem::path& path) {
   return detail::fromItk<T>(reader->GetOutput());
 }
 
+// Geometry as itk::ImageFileReader sets it from the header (a negative spacing flips its
+// axis); a singular direction, which ITK refuses, is an InputError.
+ImageGeometry headerGeometry(const itk::ImageIOBase& io, const std::filesystem::path& path) {
+  ImageGeometry g;
+  for (unsigned a = 0; a < 3; ++a) {
+    g.size[a] = static_cast<int>(io.GetDimensions(a));
+    g.spacing[a] = io.GetSpacing(a);
+    g.origin[a] = io.GetOrigin(a);
+    const std::vector<double> axis = io.GetDirection(a);
+    for (unsigned b = 0; b < 3; ++b) g.direction(b, a) = axis[b];
+    if (g.spacing[a] < 0) g.spacing[a] = -g.spacing[a], g.direction.col(a) *= -1;
+  }
+  if (g.direction.determinant() == 0) throw InputError(path.string() + ": the direction matrix is singular");
+  return g;
+}
+
+// Reads a file whose voxels are already of type T straight into the returned image (what
+// itk::ImageFileReader does when no conversion is needed, without its buffer and our copy).
+template <class T>
+Image<T> readNative(itk::ImageIOBase& io, const std::filesystem::path& path) {
+  Image<T> img;
+  img.geometry = headerGeometry(io, path);
+  itk::ImageIORegion region(3);
+  for (unsigned a = 0; a < 3; ++a) region.SetSize(a, static_cast<itk::SizeValueType>(img.geometry.size[a]));
+  io.SetIORegion(region);
+  img.data.resize(img.geometry.voxelCount());
+  try {
+    io.Read(img.data.data());
+  } catch (const itk::ExceptionObject& e) {
+    throw InputError("cannot read image data of " + path.string() + " (truncated or corrupt?): " +
+                     e.GetDescription());
+  }
+  return img;
+}
+
 template <class T>
 void writeAs(const Image<T>& img, const std::filesystem::path& path) {
   detail::registerImageIO();
@@ -166,10 +203,10 @@ void writeAs(const Image<T>& img, const std::filesystem::path& path) {
 }  // namespace
 
 ScalarImage readScalarImage(const std::filesystem::path& path) {
-  inspect(path);
+  const auto io = inspect(path);
   if (isNifti(path) && niftiHasNonFinite(path))
     throw InputError(path.string() + ": image contains NaN or Inf values");
-  ScalarImage img = readAs<float>(path);
+  ScalarImage img = io->GetComponentType() == IOComponent::FLOAT ? readNative<float>(*io, path) : readAs<float>(path);
   for (float v : img.data)
     if (!std::isfinite(v)) throw InputError(path.string() + ": image contains NaN or Inf values");
   return img;
@@ -182,6 +219,9 @@ LabelImage readLabelImage(const std::filesystem::path& path) {
     throw InputError(path.string() + ": wrong pixel type for a labelmap (" +
                      itk::ImageIOBase::GetComponentTypeAsString(ct) +
                      "); labelmaps must have an integer pixel type");
+  // Unsigned 8- and 16-bit files fit a Label as they are: no range check, no wide copy.
+  if (ct == IOComponent::USHORT) return readNative<Label>(*io, path);
+  if (ct == IOComponent::UCHAR) return readAs<Label>(path);
   const Image<std::int64_t> wide = readAs<std::int64_t>(path);
   LabelImage img;
   img.geometry = wide.geometry;

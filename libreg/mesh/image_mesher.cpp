@@ -16,12 +16,14 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <iostream>
 #include <sstream>
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "core/error.h"
 
@@ -61,13 +63,15 @@ struct CroppedImage {
   Eigen::Vector3d offsetMm;  // spacing ⊙ lo
 };
 
-CroppedImage toCgalImage(const LabelImage& img, const std::set<Label>& keep, int margin) {
+CroppedImage toCgalImage(const LabelImage& img, const std::set<Label>& keepSet, int margin) {
   const auto& g = img.geometry;
+  std::vector<std::uint8_t> keep(std::size_t{1} << 16, 0);  // per-voxel lookups: a flat table, not the set
+  for (Label l : keepSet) keep[l] = 1;
   std::array<int, 3> lo = g.size, hi{-1, -1, -1};
   for (int k = 0; k < g.size[2]; ++k)
     for (int j = 0; j < g.size[1]; ++j)
       for (int i = 0; i < g.size[0]; ++i)
-        if (keep.count(img.data[g.linear(i, j, k)])) {
+        if (keep[img.data[g.linear(i, j, k)]]) {
           const int ijk[3] = {i, j, k};
           for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
         }
@@ -84,7 +88,7 @@ CroppedImage toCgalImage(const LabelImage& img, const std::set<Label>& keep, int
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
         const Label v = img.data[g.linear(i + lo[0], j + lo[1], k + lo[2])];
-        *dst++ = keep.count(v) ? v : Label{0};
+        *dst++ = keep[v] ? v : Label{0};
       }
   return {CGAL::Image_3(im), g.spacing.cwiseProduct(Eigen::Vector3d(lo[0], lo[1], lo[2]))};
 }
@@ -100,8 +104,11 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   const auto& g = labels.geometry;
   if (labels.data.empty() || labels.data.size() != g.voxelCount())
     throw InputError("labelmap is empty or its size does not match its geometry");
-  std::set<Label> present(labels.data.begin(), labels.data.end());
-  present.erase(0);
+  std::vector<std::uint8_t> seen(std::size_t{1} << 16, 0);  // Label is 16-bit: flat, not a set insert per voxel
+  for (Label v : labels.data) seen[v] = 1;
+  std::set<Label> present;
+  for (std::size_t l = 1; l < seen.size(); ++l)
+    if (seen[l]) present.insert(static_cast<Label>(l));
   std::set<Label> keep;
   if (opt.labels.empty()) {
     keep = present;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <map>
@@ -152,19 +153,27 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
 
   // --- read ------------------------------------------------------------------------
   auto t = begin("read");
-  const ScalarImage preop = readScalarImage(in.preopImage);
-  const LabelImage labels = readLabelImage(in.preopLabels);
+  // The inputs are independent files, mostly zlib inflate: read them concurrently (their
+  // errors are still reported in this order, preop image first).
+  auto async = [](auto f) { return std::async(std::launch::async, f); };
+  const bool haveIntraopLabels = !in.intraopLabels.empty();
+  auto preopRead = async([&] { return readScalarImage(in.preopImage); });
+  auto labelsRead = async([&] { return readLabelImage(in.preopLabels); });
+  auto intraopLabelsRead = async([&] { return haveIntraopLabels ? readLabelImage(in.intraopLabels) : LabelImage{}; });
+  // The intraop image gives the output grid and the figures' background (read once, here).
+  auto intraopRead = async([&] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
+  const ScalarImage preop = preopRead.get();
+  const LabelImage labels = labelsRead.get();
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
   const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
   for (Label l : opt.voidLabels)
     if (!meshLabelsIn.count(l))
       throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels");
   if (opt.voidLabels.size() >= meshLabelsIn.size()) throw InputError("void labels: every meshed label is a void");
-  LabelImage intraopLabels;
-  const bool haveIntraopLabels = !in.intraopLabels.empty();
-  if (haveIntraopLabels) intraopLabels = readLabelImage(in.intraopLabels);
+  const LabelImage intraopLabels = intraopLabelsRead.get();
+  const ScalarImage intraopT1 = intraopRead.get();
   ImageGeometry grid = preop.geometry;
-  if (!in.intraopImage.empty()) grid = readScalarImage(in.intraopImage).geometry;
+  if (!in.intraopImage.empty()) grid = intraopT1.geometry;
   else if (haveIntraopLabels) grid = intraopLabels.geometry;
   stage("read", t);
 
@@ -312,13 +321,17 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   // --- outputs ---------------------------------------------------------------------
   t = begin("write");
   const std::vector<SegmentInfo> segments = segmentInfos(opt.meshLabels, opt.names);
-  writeWarpOutputs(w, segments, staging);
+  // The images and fields (zlib, HDF5) are written on a second thread beside the meshes; the
+  // mesh files are named first, so only that thread touches the staging list meanwhile.
+  const fs::path preopVtu = staging.file("mesh_preop.vtu"), intraopVtu = staging.file("mesh_intraop.vtu");
+  auto warpFiles = std::async(std::launch::async, [&] { writeWarpOutputs(w, segments, staging); });
   MeshFields mf;
   mf.point.push_back({"displacement", u});
-  writeMeshVtu(mesh, staging.file("mesh_preop.vtu"), mf);
   TetMesh deformed = mesh;
   deformed.X += u;
-  writeMeshVtu(deformed, staging.file("mesh_intraop.vtu"), mf);
+  writeMeshVtu(mesh, preopVtu, mf);  // on a throw, ~future waits for the other thread
+  writeMeshVtu(deformed, intraopVtu, mf);
+  warpFiles.get();
   stage("write", t);
 
   // --- report ----------------------------------------------------------------------
@@ -376,12 +389,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     Eigen::Vector3d centre = grid.indexToPhysical(Eigen::Vector3d(grid.size[0], grid.size[1], grid.size[2]) / 2);
     for (const auto& s : rep.structures)
       if (s.label == opt.figureLabel) centre = s.predictedCog;
-    const ScalarImage* background = &warped;
-    ScalarImage intraopT1;
-    if (!in.intraopImage.empty()) {
-      intraopT1 = readScalarImage(in.intraopImage);
-      background = &intraopT1;
-    }
+    const ScalarImage* background = in.intraopImage.empty() ? &warped : &intraopT1;
     std::vector<ContourLayer> contours;
     for (Label l : {Label(2), opt.figureLabel}) {
       contours.push_back({&labels, l, {255, 60, 60}});           // preop: red

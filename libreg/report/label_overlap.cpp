@@ -129,7 +129,7 @@ bool sameGrid(const ImageGeometry& a, const ImageGeometry& b) {
 }
 
 LabelOverlap labelOverlap(const LabelImage& a, const LabelImage& b, Label label, const std::string& nameA,
-                          const std::string& nameB) {
+                          const std::string& nameB, bool itkCrossCheck) {
   if (a.data.empty() || a.data.size() != a.geometry.voxelCount())
     throw InputError(nameA + ": empty or inconsistent labelmap");
   if (b.data.empty() || b.data.size() != b.geometry.voxelCount())
@@ -168,6 +168,7 @@ LabelOverlap labelOverlap(const LabelImage& a, const LabelImage& b, Label label,
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(rank), d.end());
   out.hausdorff95Mm = d[rank];
   out.hausdorffMaxMm = *std::max_element(d.begin(), d.end());
+  if (!itkCrossCheck) return out;
 
   auto hausdorff = itk::HausdorffDistanceImageFilter<Mask, Mask>::New();
   hausdorff->SetInput1(maskA);

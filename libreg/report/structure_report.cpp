@@ -1,5 +1,6 @@
 #include "report/structure_report.h"
 
+#include <future>
 #include <map>
 
 #include "core/error.h"
@@ -24,8 +25,17 @@ std::vector<StructureReport> structureReports(const LabelImage& preop, const Lab
                        ") has no voxel");
     return it->second;
   };
+  // The overlaps (distance maps: most of the cost) run concurrently; their results, and any
+  // error, are taken in spec order below, so the first failing structure is the one reported.
+  std::vector<std::future<LabelOverlap>> overlaps;
+  if (intraop)
+    for (const auto& spec : specs)
+      overlaps.push_back(std::async(std::launch::async, [&predicted, intraop, label = spec.label, kPredicted, kIntraop] {
+        return labelOverlap(predicted, *intraop, label, kPredicted, kIntraop, false);
+      }));
   std::vector<StructureReport> rows;
-  for (const auto& spec : specs) {
+  for (std::size_t n = 0; n < specs.size(); ++n) {
+    const StructureSpec& spec = specs[n];
     StructureReport r;
     r.name = spec.name;
     r.label = spec.label;
@@ -40,7 +50,7 @@ std::vector<StructureReport> structureReports(const LabelImage& preop, const Lab
       r.observedCog = obs.centroid;
       r.observedShift = obs.centroid - pre.centroid;
       r.shiftError = r.predictedShift - *r.observedShift;
-      const auto o = labelOverlap(predicted, *intraop, spec.label, kPredicted, kIntraop);
+      const auto o = overlaps[n].get();
       r.dice = o.dice;
       r.hausdorff95Mm = o.hausdorff95Mm;
       r.hausdorffMaxMm = o.hausdorffMaxMm;

@@ -1,5 +1,6 @@
 add_library(reg_core STATIC
   atomic_write.cpp
+  morton.cpp
   node_selection.cpp
   tet_mesh.cpp)
 target_include_directories(reg_core PUBLIC ${PROJECT_SOURCE_DIR}/libreg)

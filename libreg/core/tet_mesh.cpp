@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <unordered_map>
+#include <numeric>
 #include <vector>
+
+#include "core/morton.h"
 
 namespace brainshift {
 
@@ -68,6 +71,22 @@ void computeBoundaryFacets(TetMesh& mesh) {
     mesh.facetLabels(0, static_cast<Eigen::Index>(i)) = mesh.labels[t];
     mesh.facetLabels(1, static_cast<Eigen::Index>(i)) = out[i][2];
   }
+}
+
+void sortNodesSpatially(TetMesh& mesh) {
+  const std::vector<std::uint64_t> key = mortonKeys(mesh.X);
+  std::vector<int> order(key.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  std::vector<int> newId(order.size());
+  Eigen::Matrix3Xd X(3, mesh.X.cols());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    newId[order[i]] = static_cast<int>(i);
+    X.col(static_cast<Eigen::Index>(i)) = mesh.X.col(order[i]);
+  }
+  mesh.X = std::move(X);
+  for (int& n : mesh.tets.reshaped()) n = newId[n];
+  for (int& n : mesh.facets.reshaped()) n = newId[n];
 }
 
 }  // namespace brainshift

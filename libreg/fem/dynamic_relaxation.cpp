@@ -31,14 +31,31 @@ Eigen::Vector3d centroid(const FeModel& m, int e) {
   return c / 4;
 }
 
-// Nodal masses from element densities ρ_e (mesh order).
-void nodalMasses(const FeModel& m, const Eigen::VectorXd& rho, Eigen::VectorXd& mass) {
-  mass.setZero(m.nodeCount());
-  const bool quad = m.isQuadratic();
+// Element connectivity (K × M, mesh order) and reference volumes, read once: nodalMasses
+// runs at every re-check that raised a density.
+struct ElementTable {
+  Eigen::MatrixXi nodes;
+  Eigen::VectorXd volume;
+};
+ElementTable elementTable(const FeModel& m) {
+  ElementTable t;
+  t.nodes.resize(m.isQuadratic() ? 10 : 4, m.elementCount());
+  t.volume.resize(m.elementCount());
   for (int e = 0; e < m.elementCount(); ++e) {
-    const double me = rho[e] * m.elementVolume(e);
-    const Eigen::VectorXi n = m.elementNodes(e);
-    for (int a = 0; a < n.size(); ++a) mass[n[a]] += me * (quad ? (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0) : 0.25);
+    t.nodes.col(e) = m.elementNodes(e);
+    t.volume[e] = m.elementVolume(e);
+  }
+  return t;
+}
+
+// Nodal masses from element densities ρ_e (mesh order).
+void nodalMasses(const ElementTable& t, int nodeCount, const Eigen::VectorXd& rho, Eigen::VectorXd& mass) {
+  mass.setZero(nodeCount);
+  const bool quad = t.nodes.rows() == 10;
+  for (Eigen::Index e = 0; e < t.nodes.cols(); ++e) {
+    const double me = rho[e] * t.volume[e];
+    for (Eigen::Index a = 0; a < t.nodes.rows(); ++a)
+      mass[t.nodes(a, e)] += me * (quad ? (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0) : 0.25);
   }
 }
 // Largest Rayleigh quotient vᵀKv / vᵀMv seen in `iterations` power iterations of M⁻¹K on
@@ -95,9 +112,14 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   // --- setup: fictitious element densities so that λmax(M⁻¹K) ≤ 1 --------------------
   u.setZero(3, N);
   Eigen::VectorXd rho, need;
-  model.stiffnessBound(u, rho);
+  // Re-checks re-evaluate the bound only where F moved by more than 0.03 since: the step
+  // follows the power-iteration estimate, well below the bound, and a back-off to the
+  // rigorous bound evaluates every element again.
+  StiffnessBoundCache boundCache;
+  const ElementTable elements = elementTable(model);
+  model.stiffnessBound(u, rho, boundCache);
   Eigen::VectorXd mass;
-  nodalMasses(model, rho, mass);
+  nodalMasses(elements, N, rho, mass);
   double lmax = 1.0;  // λmax(M⁻¹K) ≤ 1 by construction; estimated below
   // Initial lowest-frequency guess: quarter wave over the model's extent L with elements
   // of typical size h, λmin/λmax ≈ (π h / 4L)²; refined from the iterates.
@@ -193,7 +215,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     auto startOver = [&] {  // from u = 0 with masses from the rigorous bound there
       u.setZero();
       model.stiffnessBound(u, rho);
-      nodalMasses(model, rho, mass);
+      nodalMasses(elements, N, rho, mass);
       invMass = mass.cwiseInverse();
       checkpoint = lastChecked = u;
       checkpointStep = 0;
@@ -342,7 +364,8 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       checkpoint = u;
       checkpointStep = n + 1;
       lastChecked = u;
-      model.stiffnessBound(u, need);
+      if (lmax < 1.0) model.stiffnessBound(u, need, boundCache);
+      else model.stiffnessBound(u, need);
       bool changed = false;
       for (int e = 0; e < M; ++e)
         if (need[e] > rho[e]) {
@@ -350,11 +373,11 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
           changed = true;
         }
       if (changed) {
-        nodalMasses(model, rho, mass);
+        nodalMasses(elements, N, rho, mass);
         invMass = mass.cwiseInverse();
       }
       // The true λmax moves with the deformation even where the bound still holds.
-      estimateLambdaMax(5);
+      estimateLambdaMax(opt.recheckEigenIterations);
       tCheck += since(t0);
     } else if (interval > 0 && n > 0 && n % interval == 0) {
       checkpoint = u;

@@ -33,6 +33,7 @@ struct DynamicRelaxationOptions {
   int recheckInterval = 200;  ///< steps between stable-step re-checks at the current deformation
   int estimateInterval = 10;  ///< steps per Rayleigh-quotient estimate of the lowest frequency
   int maxEigenIterations = 20;  ///< power iterations estimating λmax(M⁻¹K) (0: use the rigorous element bound, 1)
+  int recheckEigenIterations = 3;  ///< power iterations, continuing from the last, at each stable-step re-check
   double maxEigenSafety = 1.3;  ///< step from safety × the estimate (≤ the bound); on instability it backs off to the bound
   bool verbose = false;       ///< progress on stderr
   /// Called every 50 steps with the estimated fraction done: the load ramp is the first
@@ -56,7 +57,8 @@ struct DynamicRelaxationOptions {
 /// or shrank (Ogden α = −4.7 in compression). The element bound overestimates λmax (several
 /// times for averaged-pressure tets), so λmax is estimated by power iteration with Rayleigh
 /// quotients of K v = (f_int(u ± εv) − f_int(u))/(±ε) (both signs: bi-modular stiffness is
-/// one-sided), taken ×maxEigenSafety, re-estimated at every re-check; should the iteration
+/// one-sided), taken ×maxEigenSafety, re-estimated at every re-check (where the element bound is
+/// re-evaluated only for tets whose F moved by more than 0.03 since); should the iteration
 /// still go unstable (or invert an element, or go non-finite) it restarts from the last
 /// checkpoint with λmax doubled, up to the rigorous bound. λmin is re-estimated from the Rayleigh
 /// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed

@@ -5,33 +5,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/morton.h"
+
 namespace brainshift {
 
 namespace {
-// Spreads the low 21 bits of x to every third bit.
-std::uint64_t spread3(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffull;
-  x = (x | x << 16) & 0x1f0000ff0000ffull;
-  x = (x | x << 8) & 0x100f00f00f00f00full;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-  x = (x | x << 2) & 0x1249249249249249ull;
-  return x;
-}
-
-std::vector<std::uint64_t> mortonKeys(const Eigen::Matrix3Xd& c) {
-  const Eigen::Vector3d lo = c.rowwise().minCoeff(), hi = c.rowwise().maxCoeff();
-  const Eigen::Vector3d scale = (hi - lo).cwiseMax(1e-300).cwiseInverse() * 2097151.0;
-  std::vector<std::uint64_t> key(static_cast<std::size_t>(c.cols()));
-  for (Eigen::Index e = 0; e < c.cols(); ++e) {
-    const Eigen::Vector3d q = (c.col(e) - lo).cwiseProduct(scale);
-    key[static_cast<std::size_t>(e)] = spread3(static_cast<std::uint64_t>(q.x())) |
-                                       spread3(static_cast<std::uint64_t>(q.y())) << 1 |
-                                       spread3(static_cast<std::uint64_t>(q.z())) << 2;
-  }
-  return key;
-}
-
 // Appends `elems` (already in Morton order) to `order`, grouped by region, as ranges of
 // at most `chunk` elements.
 std::vector<ElementSchedule::Range> appendGrouped(std::vector<int> elems, const Eigen::VectorXi& region,
@@ -63,15 +41,17 @@ ElementSchedule buildElementSchedule(const Eigen::Ref<const Eigen::MatrixXi>& el
     const std::vector<std::uint64_t> key = mortonKeys(centroids);
     std::stable_sort(byMorton.begin(), byMorton.end(), [&](int a, int b) { return key[a] < key[b]; });
   }
-  // Part of each element and owner of each node (−1 none yet, −2 shared).
+  // Part of each element, and owner of each node: the part of the first element along the
+  // curve that uses it. Then only the elements of a later part that touch an earlier
+  // part's nodes are interface, one layer at each cut (counting every node touched by
+  // two parts as shared made two layers: 17 % of the phantom's tets instead of ~9 %).
   std::vector<int> part(static_cast<std::size_t>(M));
   for (int i = 0; i < M; ++i) part[byMorton[i]] = static_cast<int>(static_cast<long long>(i) * T / std::max(M, 1));
   std::vector<int> owner(static_cast<std::size_t>(nodeCount), -1);
-  for (int e = 0; e < M; ++e)
+  for (int e : byMorton)
     for (int k = 0; k < K; ++k) {
       int& o = owner[elements(k, e)];
       if (o == -1) o = part[e];
-      else if (o != part[e]) o = -2;
     }
   std::vector<std::vector<int>> privateElems(static_cast<std::size_t>(T)), interfaceElems(static_cast<std::size_t>(T));
   for (int e : byMorton) {

@@ -48,6 +48,15 @@ struct ForceWorkspace {
   std::vector<double> interfaceVolume;  ///< V0·J per interface element (nodal averaging)
 };
 
+/// Element bounds of the last stiffnessBound evaluation, kept for re-checks.
+struct StiffnessBoundCache {
+  /// Re-evaluate a tet when an entry of F moved by more than this (0.03: at the phantom's
+  /// re-checks 10–90 % of the tets move by more than 0.01, and the cache saved little).
+  double tolerance = 0.03;
+  std::vector<double> F;    ///< 9 per element (kernel order): F at the last evaluation; empty = none yet
+  std::vector<double> bound;  ///< per element (kernel order): the bound evaluated there
+};
+
 /// Precomputed FE model. Cheap to copy (shares its immutable data).
 /// Viscoelastic regions use their fully relaxed response (static solvers).
 class FeModel {
@@ -86,6 +95,10 @@ class FeModel {
   /// mass fractions; summed over quadrature points). A_r by one-sided differences of P.
   /// `out` is resized to elementCount() if needed (no allocation otherwise).
   void stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out) const;
+  /// As above, but a linear tet whose F moved by at most cache.tolerance (largest entry)
+  /// since the cache last evaluated it keeps that bound: repeated checks then cost a
+  /// deformation-gradient pass where little changed. The first call fills the cache.
+  void stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, StiffnessBoundCache& cache) const;
   /// Nodes of element e (mesh order): 4 or 10 ids.
   Eigen::VectorXi elementNodes(int e) const;
   /// Reference volume of element e, mm³.

@@ -2,6 +2,9 @@
 // not on the hot path (line searches, time-step checks, verification).
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
@@ -111,6 +114,12 @@ double pointBound(const KernelMaterial& mat, double kappa, const Eigen::Matrix<d
 }  // namespace
 
 void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out) const {
+  StiffnessBoundCache none;
+  none.tolerance = -1;  // evaluate every element
+  stiffnessBound(u, out, none);
+}
+
+void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, StiffnessBoundCache& cache) const {
   const FeModelData& d = *data_;
   const int M = d.elementCount();
   if (out.size() != M) out.resize(M);
@@ -119,6 +128,12 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out) co
   mq.head<4>().setConstant(1.0 / 36.0);
   mq.tail<6>().setConstant(4.0 / 27.0);
   const Eigen::Vector4d ml = Eigen::Vector4d::Constant(0.25);
+  const bool useCache = cache.tolerance >= 0 && !d.quadratic();
+  const bool cached = useCache && cache.F.size() == 9 * static_cast<std::size_t>(M);
+  if (useCache && !cached) {
+    cache.F.assign(9 * static_cast<std::size_t>(M), 0.0);
+    cache.bound.assign(static_cast<std::size_t>(M), 0.0);
+  }
 #pragma omp parallel for schedule(static) num_threads(d.threads)
   for (int k = 0; k < M; ++k) {
     const KernelRegion& reg = d.regions[d.elementRegion[d.schedule.order[k]]];
@@ -133,11 +148,24 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out) co
     } else {
       Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
       kernel::deformationGradient(d.lin, k, u.data(), F.data());
+      double* Fc = useCache ? cache.F.data() + 9 * static_cast<std::size_t>(k) : nullptr;
+      if (cached) {
+        double moved = 0;
+        for (int c = 0; c < 9; ++c) moved = std::max(moved, std::abs(F.data()[c] - Fc[c]));
+        if (moved <= cache.tolerance) {
+          out[d.schedule.order[k]] = cache.bound[k];
+          continue;
+        }
+      }
       Eigen::Matrix<double, 4, 3> D;
       for (int a = 0; a < 3; ++a)
         for (int J = 0; J < 3; ++J) D(a + 1, J) = d.lin.B[3 * a + J][k];
       D.row(0) = -D.bottomRows<3>().colwise().sum();
       bound = pointBound<4>(reg.material, reg.kappa, F, D, ml, d.lmaxS[k]);
+      if (useCache) {
+        std::copy(F.data(), F.data() + 9, Fc);
+        cache.bound[k] = bound;
+      }
     }
     out[d.schedule.order[k]] = bound;
   }

@@ -231,6 +231,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   // A direction matrix with det < 0 mirrors space: restore positive orientation.
   for (Eigen::Index c = 0; c < mesh.tets.cols(); ++c)
     if (tetVolume(mesh, static_cast<int>(c)) < 0) std::swap(mesh.tets(2, c), mesh.tets(3, c));
+  sortNodesSpatially(mesh);
   computeBoundaryFacets(mesh);
   tm.total = since(t0);
   if (timings) *timings = tm;

@@ -53,6 +53,7 @@ TetMesh meshSurfaceFile(const std::filesystem::path& path, const SurfaceMeshOpti
   mesh.labels.setConstant(out.numberoftetrahedra, opt.label);
   for (Eigen::Index c = 0; c < mesh.tets.cols(); ++c)
     if (tetVolume(mesh, static_cast<int>(c)) < 0) std::swap(mesh.tets(2, c), mesh.tets(3, c));
+  sortNodesSpatially(mesh);
   computeBoundaryFacets(mesh);
   return mesh;
 }

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
+#include "core/morton.h"
 #include "core/tet_mesh.h"
 
 using namespace brainshift;
@@ -62,4 +64,35 @@ TEST(TetMesh, InterfaceFacetsCarryBothLabelsOnce) {
   }
   EXPECT_GT(interfaces, 0);
   EXPECT_EQ(m.facets.cols() - interfaces, 12);
+}
+
+// Renumbering keeps every tet's corners (same positions, same order, so same orientation)
+// and every boundary facet, and leaves the nodes in Morton order.
+TEST(TetMesh, SortNodesSpatiallyKeepsGeometryAndOrdersNodesAlongTheCurve) {
+  // two cubes side by side, nodes numbered in a scrambled order
+  TetMesh a = cube(1, 2), m;
+  m.X.resize(3, 16);
+  m.tets.resize(4, 12);
+  m.labels.resize(12);
+  const int scramble[16] = {5, 12, 0, 9, 14, 3, 7, 10, 1, 15, 6, 11, 2, 13, 4, 8};
+  for (int i = 0; i < 16; ++i) m.X.col(scramble[i]) = a.X.col(i % 8) + Eigen::Vector3d(i < 8 ? 0 : 1.5, 0, 0);
+  for (int t = 0; t < 12; ++t) {
+    for (int c = 0; c < 4; ++c) m.tets(c, t) = scramble[a.tets(c, t % 6) + (t < 6 ? 0 : 8)];
+    m.labels[t] = a.labels[t % 6];
+  }
+  computeBoundaryFacets(m);
+  const TetMesh before = m;
+  sortNodesSpatially(m);
+  ASSERT_EQ(m.nodeCount(), 16);
+  for (int t = 0; t < 12; ++t) {
+    EXPECT_EQ(m.labels[t], before.labels[t]);
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(m.X.col(m.tets(c, t)), before.X.col(before.tets(c, t)));
+  }
+  ASSERT_EQ(m.facets.cols(), before.facets.cols());
+  for (Eigen::Index f = 0; f < m.facets.cols(); ++f)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(m.X.col(m.facets(c, f)), before.X.col(before.facets(c, f)));
+  const std::vector<std::uint64_t> key = mortonKeys(m.X);
+  EXPECT_TRUE(std::is_sorted(key.begin(), key.end()));
+  const std::vector<std::uint64_t> keyBefore = mortonKeys(before.X);
+  EXPECT_FALSE(std::is_sorted(keyBefore.begin(), keyBefore.end()));
 }

@@ -63,5 +63,12 @@ TEST(ElementSchedule, PhasesAreRaceFreeAndCoverEveryElementOnce) {
     } else if (threads == 2) {
       EXPECT_LT(ninterface, m.tetCount() / 2);  // a layer, not the bulk
     }
+    // nodes belong to the first part along the curve that uses them, so the first part's
+    // elements are all private and the interface is one layer, on the later side of a cut
+    if (threads > 1) {
+      int firstPartInterface = 0;
+      for (const auto& r : s.interfaceRanges[0]) firstPartInterface += r.end - r.begin;
+      EXPECT_EQ(firstPartInterface, 0) << "threads " << threads;
+    }
   }
 }

@@ -139,3 +139,54 @@ TEST(InternalForce, ReportsAnInvertedElement) {
     EXPECT_TRUE((nodes.array() == node).any()) << formulationName(f);
   }
 }
+
+// The cached stiffness bound re-evaluates exactly the tets whose F moved by more than the
+// tolerance (returning the full evaluation there) and keeps the cached value elsewhere.
+TEST(StiffnessBound, CacheReevaluatesOnlyTetsWhoseDeformationMoved) {
+  const TetMesh mesh = test::jitteredBox(4);
+  const FeModel model(mesh, {{1, Ogden::fromYoungPoisson(1200, -4.7, 0.45), 1e-6}},
+                      {TetFormulation::NodalAveragedPressure, 2});
+  const int N = model.nodeCount(), M = model.elementCount();
+  const Eigen::Matrix3Xd& X = model.referencePositions();
+  // u1: 20 % compression along z; u2 adds a shear growing with x beyond x = 4
+  Eigen::Matrix3Xd u1 = Eigen::Matrix3Xd::Zero(3, N);
+  u1.row(2) = -0.2 * X.row(2);
+  Eigen::Matrix3Xd u2 = u1;
+  for (int n = 0; n < N; ++n) u2(2, n) += 0.02 * std::pow(std::max(0.0, X(0, n) - 4), 2);
+  auto deformationGradient = [&](const Eigen::Matrix3Xd& u, int e) {
+    const Eigen::VectorXi n = model.elementNodes(e);
+    Eigen::Matrix3d dX, du;
+    for (int a = 0; a < 3; ++a) {
+      dX.col(a) = X.col(n[a + 1]) - X.col(n[0]);
+      du.col(a) = u.col(n[a + 1]) - u.col(n[0]);
+    }
+    return Eigen::Matrix3d(Eigen::Matrix3d::Identity() + du * dX.inverse());
+  };
+  StiffnessBoundCache cache;
+  Eigen::VectorXd cached, full1, full2;
+  model.stiffnessBound(u1, cached, cache);
+  model.stiffnessBound(u1, full1);
+  ASSERT_EQ(cached.size(), M);
+  for (int e = 0; e < M; ++e) EXPECT_EQ(cached[e], full1[e]);  // the first call evaluates every tet
+  model.stiffnessBound(u2, cached, cache);
+  model.stiffnessBound(u2, full2);
+  int kept = 0, evaluated = 0;
+  for (int e = 0; e < M; ++e) {
+    const double moved = (deformationGradient(u2, e) - deformationGradient(u1, e)).cwiseAbs().maxCoeff();
+    if (std::abs(moved - cache.tolerance) < 1e-9) continue;  // round-off decides
+    if (moved <= cache.tolerance) {
+      EXPECT_EQ(cached[e], full1[e]) << "element " << e << ", F moved by " << moved;
+      ++kept;
+    } else {
+      EXPECT_EQ(cached[e], full2[e]) << "element " << e << ", F moved by " << moved;
+      EXPECT_NE(full2[e], full1[e]);
+      ++evaluated;
+    }
+  }
+  EXPECT_GT(kept, M / 4);
+  EXPECT_GT(evaluated, M / 10);
+  // a negative tolerance evaluates every tet
+  cache.tolerance = -1;
+  model.stiffnessBound(u2, cached, cache);
+  for (int e = 0; e < M; ++e) EXPECT_EQ(cached[e], full2[e]);
+}

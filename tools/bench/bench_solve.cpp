@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     Eigen::Matrix3Xd u = Eigen::Matrix3Xd::Random(3, model.nodeCount()) * 0.01, f(3, model.nodeCount());
     ForceWorkspace ws = model.makeWorkspace();
     model.internalForce(u, f, ws);
-    const int passes = 50;
+    const int passes = 200;
     t = Clock::now();
     for (int k = 0; k < passes; ++k) model.internalForce(u, f, ws);
     const double nsPerTet = since(t) / passes / model.elementCount() * 1e9;
@@ -93,7 +93,9 @@ int main(int argc, char** argv) {
     const double maxU = u.colwise().norm().maxCoeff();
     std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f\n", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
                 nsPerTet, r.iterations, tSolve, toString(r.status), maxU, r.minJ);
-    std::fprintf(stderr, "  %s\n", r.message.c_str());
+    std::fprintf(stderr, "  %s\n  phases:", r.message.c_str());
+    for (const auto& phase : r.timings) std::fprintf(stderr, " %s %.3f s", phase.name.c_str(), phase.seconds);
+    std::fprintf(stderr, "\n");
     std::fflush(stdout);
     out << s << ',' << mesh.nodeCount() << ',' << mesh.tetCount() << ',' << tMesh << ',' << nsPerTet << ','
         << r.iterations << ',' << tSolve << ',' << toString(r.status) << ',' << r.errorEstimate << ',' << maxU << ','

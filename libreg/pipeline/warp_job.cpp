@@ -1,5 +1,6 @@
 #include "pipeline/warp_job.h"
 
+#include <future>
 #include <set>
 
 #include "core/error.h"
@@ -43,13 +44,23 @@ std::vector<SegmentInfo> segmentInfos(const std::vector<Label>& values, const st
 }
 
 void writeWarpOutputs(const WarpResult& w, const std::vector<SegmentInfo>& segments, OutputStaging& staging) {
-  writeScalarImage(w.warped, staging.file("warped_t1.nrrd"));
-  if (!w.warpedLabels.data.empty()) {
-    writeLabelImage(w.warpedLabels, staging.file("warped_labels.nrrd"));
-    writeSegmentation(w.warpedLabels, segments, staging.file("warped_labels.seg.nrrd"));
+  // Files are named first (the staging list is not shared between threads); then the two
+  // field files (HDF5 0.3 s, zlib NRRD 0.25 s on the default case) are written beside the
+  // images. HDF5 is used by one thread only. On a throw, the futures wait for their threads.
+  const fs::path t1 = staging.file("warped_t1.nrrd");
+  const bool labels = !w.warpedLabels.data.empty();
+  const fs::path labelFile = labels ? staging.file("warped_labels.nrrd") : fs::path{};
+  const fs::path segFile = labels ? staging.file("warped_labels.seg.nrrd") : fs::path{};
+  const fs::path h5 = staging.file("displacement_field.h5"), nrrd = staging.file("displacement_field.nrrd");
+  auto h5Write = std::async(std::launch::async, [&] { writeDisplacementFieldH5(w.field, h5); });
+  auto nrrdWrite = std::async(std::launch::async, [&] { writeDisplacementFieldNrrd(w.field, nrrd); });
+  writeScalarImage(w.warped, t1);
+  if (labels) {
+    writeLabelImage(w.warpedLabels, labelFile);
+    writeSegmentation(w.warpedLabels, segments, segFile);
   }
-  writeDisplacementFieldH5(w.field, staging.file("displacement_field.h5"));
-  writeDisplacementFieldNrrd(w.field, staging.file("displacement_field.nrrd"));
+  h5Write.get();
+  nrrdWrite.get();
 }
 
 std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir) {

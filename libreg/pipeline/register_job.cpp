@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <array>
 #include <future>
 #include <nlohmann/json.hpp>
 #include <cmath>
@@ -154,7 +155,8 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   // --- read ------------------------------------------------------------------------
   auto t = begin("read");
   // The inputs are independent files, mostly zlib inflate: read them concurrently (their
-  // errors are still reported in this order, preop image first).
+  // errors are reported labelmap first, then the images); the mesh needs only the preop
+  // labelmap, so the images are waited for after meshing.
   auto async = [](auto f) { return std::async(std::launch::async, f); };
   const bool haveIntraopLabels = !in.intraopLabels.empty();
   auto preopRead = async([&] { return readScalarImage(in.preopImage); });
@@ -162,7 +164,6 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   auto intraopLabelsRead = async([&] { return haveIntraopLabels ? readLabelImage(in.intraopLabels) : LabelImage{}; });
   // The intraop image gives the output grid and the figures' background (read once, here).
   auto intraopRead = async([&] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
-  const ScalarImage preop = preopRead.get();
   const LabelImage labels = labelsRead.get();
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
   const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
@@ -170,11 +171,6 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     if (!meshLabelsIn.count(l))
       throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels");
   if (opt.voidLabels.size() >= meshLabelsIn.size()) throw InputError("void labels: every meshed label is a void");
-  const LabelImage intraopLabels = intraopLabelsRead.get();
-  const ScalarImage intraopT1 = intraopRead.get();
-  ImageGeometry grid = preop.geometry;
-  if (!in.intraopImage.empty()) grid = intraopT1.geometry;
-  else if (haveIntraopLabels) grid = intraopLabels.geometry;
   stage("read", t);
 
   // --- mesh ------------------------------------------------------------------------
@@ -192,6 +188,13 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
 
   // --- loads -----------------------------------------------------------------------
   t = begin("setup");
+  // The images were read while CGAL meshed on one core.
+  const ScalarImage preop = preopRead.get();
+  const LabelImage intraopLabels = intraopLabelsRead.get();
+  const ScalarImage intraopT1 = intraopRead.get();
+  ImageGeometry grid = preop.geometry;
+  if (!in.intraopImage.empty()) grid = intraopT1.geometry;
+  else if (haveIntraopLabels) grid = intraopLabels.geometry;
   const EvidenceLoads loads = evidenceLoads(in.evidence, mesh, opt.evidence);
   for (const auto& s : loads.summary) say(s);
   const std::set<int> driven(loads.ids.begin(), loads.ids.end());
@@ -318,24 +321,27 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
                         "labels; the displacement field keeps d = 0 there");
   stage("warp", t);
 
-  // --- outputs ---------------------------------------------------------------------
-  t = begin("write");
+  // --- report, with the outputs written beside it -----------------------------------
+  // The images and fields (zlib, HDF5) and the meshes are written on other threads while
+  // the report is computed. Every file is named first: the staging list is touched by one
+  // thread at a time (writeWarpOutputs names its own before it starts writing). "write" is
+  // the writing left after the report.
   const std::vector<SegmentInfo> segments = segmentInfos(opt.meshLabels, opt.names);
-  // The images and fields (zlib, HDF5) are written on a second thread beside the meshes; the
-  // mesh files are named first, so only that thread touches the staging list meanwhile.
   const fs::path preopVtu = staging.file("mesh_preop.vtu"), intraopVtu = staging.file("mesh_intraop.vtu");
-  auto warpFiles = std::async(std::launch::async, [&] { writeWarpOutputs(w, segments, staging); });
-  MeshFields mf;
-  mf.point.push_back({"displacement", u});
+  const std::array<fs::path, 3> figureFiles =
+      opt.figures ? std::array<fs::path, 3>{staging.file("figure_axial.png"), staging.file("figure_coronal.png"),
+                                            staging.file("figure_displacement.png")}
+                  : std::array<fs::path, 3>{};
   TetMesh deformed = mesh;
   deformed.X += u;
-  writeMeshVtu(mesh, preopVtu, mf);  // on a throw, ~future waits for the other thread
-  writeMeshVtu(deformed, intraopVtu, mf);
-  warpFiles.get();
-  stage("write", t);
-
-  // --- report ----------------------------------------------------------------------
   t = begin("report");
+  auto warpFiles = std::async(std::launch::async, [&] { writeWarpOutputs(w, segments, staging); });
+  auto meshFiles = std::async(std::launch::async, [&] {
+    MeshFields mf;
+    mf.point.push_back({"displacement", u});
+    writeMeshVtu(mesh, preopVtu, mf);
+    writeMeshVtu(deformed, intraopVtu, mf);
+  });  // on a throw below, ~future waits for both threads
   rep.caseName = "brainshift registration of " + in.preopImage.filename().string();
   std::vector<StructureSpec> specs;
   for (const auto& s : segments) specs.push_back({s.value, s.name});
@@ -398,12 +404,16 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     }
     SectionOptions so;
     so.pixelMm = 0.5;  // 321 px across the 160 mm view
-    writeSectionFigure(*background, contours, centre, SectionPlane::Axial, staging.file("figure_axial.png"), so);
-    writeSectionFigure(*background, contours, centre, SectionPlane::Coronal, staging.file("figure_coronal.png"), so);
-    writeDisplacementFigure(field, contours, centre, SectionPlane::Coronal, staging.file("figure_displacement.png"), so);
+    writeSectionFigure(*background, contours, centre, SectionPlane::Axial, figureFiles[0], so);
+    writeSectionFigure(*background, contours, centre, SectionPlane::Coronal, figureFiles[1], so);
+    writeDisplacementFigure(field, contours, centre, SectionPlane::Coronal, figureFiles[2], so);
     rep.figures = {"figure_axial.png", "figure_coronal.png", "figure_displacement.png"};
   }
   stage("report", t);
+  t = begin("write");
+  warpFiles.get();
+  meshFiles.get();
+  stage("write", t);
   // The report's own files go in last (they state every stage's time, their own excluded).
   const ReportFiles rf = writeReport(rep, staging.directory(), "report");
   for (const auto& f : rf.files) staging.adopt(f.filename().string());

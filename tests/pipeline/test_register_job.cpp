@@ -290,7 +290,7 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
       EXPECT_EQ(progress[k].second, 1.0) << progress[k].first;
     }
   }
-  EXPECT_EQ(stages, (std::vector<std::string>{"read", "mesh", "setup", "solve", "warp", "write", "report"}));
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "mesh", "setup", "solve", "warp", "report", "write"}));
   // The report says what was modelled.
   const std::string m = r.report.modelled;
   if (GetParam() == 0) {

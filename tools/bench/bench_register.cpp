@@ -10,6 +10,7 @@
 //
 // Usage: bench_register --case DIR [--brainshift PATH] [--work DIR] [--csv FILE] [--md FILE]
 //        [--doc docs/benchmarks.md] [--plots DIR] [--only group,group] [--reference-mm H]
+//        [--mesh-sizes 6,5,4] (the mesh group's sizes; default 6, 5, 4, 3, 2.5, 2, 1.5)
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -73,7 +74,7 @@ std::string str(double v, const char* fmt = "%g") {
   return b;
 }
 
-std::vector<Config> sweep(double referenceMm) {
+std::vector<Config> sweep(double referenceMm, const std::vector<double>& meshSizes) {
   std::vector<Config> v;
   auto add = [&](std::string group, std::string name, std::vector<std::string> extra, double size) {
     Config c;
@@ -86,7 +87,7 @@ std::vector<Config> sweep(double referenceMm) {
     return &v.back();
   };
   add("reference", "reference", {"--tolerance-mm", "0.002"}, referenceMm)->solver = "DR 0.002";
-  for (double s : {6.0, 5.0, 4.0, 3.0, 2.5, 2.0}) add("mesh", "mesh_" + str(s), {}, s);
+  for (double s : meshSizes) add("mesh", "mesh_" + str(s), {}, s);
   for (double s : {6.0, 4.0}) {
     auto* c = add("refine", "refine_" + str(s) + "_2.5", {"--refine-evidence-mm", "2.5"}, s);
     c->element = "averaged-pressure, 2.5 mm at the craniotomy";
@@ -95,7 +96,14 @@ std::vector<Config> sweep(double referenceMm) {
   for (double s : {6.0, 4.0}) add("element", "linear_" + str(s), {"--element", "linear"}, s)->element = "linear";
   add("element", "quadratic_6", {"--element", "quadratic"}, 6.0)->element = "quadratic";
   for (double t : {0.1, 0.03, 0.003}) add("tolerance", "tol_" + str(t), {"--tolerance-mm", str(t)}, 4.0)->solver = "DR " + str(t);
-  add("solver", "newton_6", {"--solver", "newton"}, 6.0)->solver = "Newton";
+  // Newton does not converge with the skull contact (docs/benchmarks.md): the solvers are
+  // compared on the model without it, DR beside Newton.
+  for (const char* solver : {"newton", "dr"}) {
+    auto* c = add("solver", std::string(solver) + "_6_no_contact", {"--no-contact"}, 6.0);
+    if (std::string(solver) == "newton") c->args.insert(c->args.end(), {"--solver", "newton"});
+    c->solver = std::string(solver) == "newton" ? "Newton" : "DR 0.01";
+    c->structures = "all, no skull contact";
+  }
   add("material", "neo_hookean_4", {"--parenchyma", "neo-hookean"}, 4.0)->material = "neo-Hookean";
   add("material", "ogden_4", {"--parenchyma", "ogden"}, 4.0)->material = "Ogden";
   add("structures", "parenchyma_only_4", {"--ventricle-e", "0", "--tumour-stiffness", "1"}, 4.0)->structures =
@@ -170,6 +178,7 @@ int main(int argc, char** argv) {
            md = "bench_register.md", doc, plots;
   std::set<std::string> only;
   double referenceMm = 2.0;
+  std::vector<double> meshSizes{6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5};
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto next = [&]() -> std::string {
@@ -184,13 +193,17 @@ int main(int argc, char** argv) {
     else if (k == "--doc") doc = next();
     else if (k == "--plots") plots = next();
     else if (k == "--reference-mm") referenceMm = std::stod(next());
-    else if (k == "--only") {
+    else if (k == "--mesh-sizes") {
+      meshSizes.clear();
+      std::stringstream ss(next());
+      for (std::string v; std::getline(ss, v, ',');) meshSizes.push_back(std::stod(v));
+    } else if (k == "--only") {
       std::stringstream ss(next());
       for (std::string g; std::getline(ss, g, ',');) only.insert(g);
     } else {
       std::fprintf(stderr,
                    "usage: bench_register --case DIR [--brainshift PATH] [--work DIR] [--csv FILE] [--md FILE] "
-                   "[--doc docs/benchmarks.md] [--plots DIR] [--only group,...] [--reference-mm H]\n");
+                   "[--doc docs/benchmarks.md] [--plots DIR] [--only group,...] [--reference-mm H] [--mesh-sizes 6,5,4]\n");
       return 2;
     }
   }
@@ -203,7 +216,7 @@ int main(int argc, char** argv) {
     std::vector<Run> runs;
     DisplacementImage reference;
     bool haveReference = false;
-    std::vector<Config> configs = sweep(referenceMm);
+    std::vector<Config> configs = sweep(referenceMm, meshSizes);
     std::printf("case %s; brainshift register per configuration (own process); errors against truth/ and "
                 "against the %g mm reference\n\n",
                 caseDir.c_str(), referenceMm);

@@ -4,11 +4,13 @@ add_library(reg_pipeline STATIC
   json_reader.cpp
   output_staging.cpp
   register_job.cpp
+  register_summary.cpp
   registration_scene.cpp
   result_fields.cpp
   scene.cpp
   report_job.cpp
   solve_job.cpp
+  void_mapping.cpp
   warp_job.cpp)
 target_link_libraries(reg_pipeline PUBLIC reg_core reg_materials reg_mesh reg_fem reg_image reg_warp reg_report
   nlohmann_json::nlohmann_json)

@@ -1,13 +1,13 @@
 #include "pipeline/register_job.h"
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <array>
 #include <future>
-#include <nlohmann/json.hpp>
-#include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 
@@ -21,13 +21,13 @@
 #include "image/image_io.h"
 #include "image/labelmap.h"
 #include "image/segmentation_io.h"
-#include "materials/bimodular.h"
 #include "mesh/image_mesher.h"
-#include "mesh/harmonic_fill.h"
 #include "mesh/mesh_io.h"
 #include "mesh/surface_io.h"
 #include "mesh/rigid_surface_aabb.h"
 #include "pipeline/output_staging.h"
+#include "pipeline/register_summary.h"
+#include "pipeline/void_mapping.h"
 #include "pipeline/warp_job.h"
 #include "report/figures.h"
 #include "report/landmark_error.h"
@@ -85,53 +85,6 @@ std::optional<RefinementBall> evidenceBall(const IntraopEvidence& ev, double mar
   return RefinementBall{c, r + marginMm, sizeMm};
 }
 
-const char* elementName(TetFormulation f) {
-  switch (f) {
-    case TetFormulation::Linear: return "linear";
-    case TetFormulation::NodalAveragedPressure: return "averaged-pressure";
-    case TetFormulation::Quadratic: return "quadratic";
-    case TetFormulation::QuadraticMeanDilatation: return "quadratic-mean-dilatation";
-  }
-  return "?";
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
-// Material with its moduli, for the report.
-std::string describe(const Material& m) {
-  char b[128];
-  if (const auto* bm = std::get_if<Bimodular>(&m))
-    std::snprintf(b, sizeof b, "bi-modular, mu %.0f/%.0f Pa (compression/extension)", bm->muCompression,
-                  bm->muExtension);
-  else if (const auto* nh = std::get_if<NeoHookean>(&m))
-    std::snprintf(b, sizeof b, "neo-Hookean, mu %.1f Pa, kappa %.1f Pa", nh->mu, nh->kappa);
-  else
-    std::snprintf(b, sizeof b, "%s", materialName(m).c_str());
-  return b;
-}
-
-nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
-                         int nodes, int tets, const RegistrationOptions& o) {
-  nlohmann::json phases = nlohmann::json::object();
-  for (const auto& p : s.timings) phases[p.name] = p.seconds;
-  nlohmann::json j = {{"status", toString(s.status)},     {"converged", s.converged()},
-                      {"message", s.message},
-                      {"solver", o.solver == RegistrationSolver::Newton ? "newton" : "dynamic-relaxation"},
-                      {"element", elementName(o.element)}, {"iterations", s.iterations},
-                      {"error_estimate_mm", s.errorEstimate}, {"residual_uN", s.residual},
-                      {"min_J", s.minJ},                  {"nodes", nodes},
-                      {"tets", tets},                     {"evidence", loads.summary},
-                      {"boundary_conditions", conditions}, {"solver_phases_s", phases}};
-  if (s.invertedElement >= 0)
-    j["inverted_element"] = {{"id", s.invertedElement},
-                             {"reference_centroid_lps_mm",
-                              {s.invertedPosition[0], s.invertedPosition[1], s.invertedPosition[2]}}};
-  return j;
-}
 }  // namespace
 
 RegistrationOutcome runRegistration(const RegistrationInputs& in, const RegistrationOptions& opt, const fs::path& outDir) {
@@ -221,36 +174,17 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   }
   std::set<int> meshLabelSet(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
   // Voids: the mechanics runs on the solid tets only (node ids mapped both ways).
-  std::vector<int> fullOf;  // FE node → mesh node
-  std::vector<int> feOf(static_cast<std::size_t>(mesh.nodeCount()), -1);
-  TetMesh solid;
   const bool voids = !opt.voidLabels.empty();
+  const SolidPart part = voids ? solidPart(mesh, opt.voidLabels) : SolidPart{};
   if (voids) {
-    std::vector<bool> keep(static_cast<std::size_t>(mesh.tetCount()));
-    for (int e = 0; e < mesh.tetCount(); ++e) keep[e] = !opt.voidLabels.count(static_cast<Label>(mesh.labels[e]));
-    solid = subMesh(mesh, keep, fullOf);
-    for (std::size_t i = 0; i < fullOf.size(); ++i) feOf[fullOf[i]] = static_cast<int>(i);
-    auto remap = [&](std::vector<int>& ids) {
-      std::vector<int> out;
-      for (int n : ids)
-        if (feOf[n] >= 0) out.push_back(feOf[n]);
-      ids.swap(out);
-    };
-    remap(bc.fixedNodes);
-    remap(contact.nodes);
-    std::vector<PrescribedDisplacement> kept;
-    for (auto p : bc.prescribed)
-      if (feOf[p.node] >= 0) p.node = feOf[p.node], kept.push_back(p);
-    if (kept.size() < bc.prescribed.size())
-      conditions.push_back(std::to_string(bc.prescribed.size() - kept.size()) +
-                           " driven nodes inside a void left undriven");
-    bc.prescribed.swap(kept);
+    const int dropped = mapToSolid(part, bc, contact.nodes);
+    if (dropped > 0) conditions.push_back(std::to_string(dropped) + " driven nodes inside a void left undriven");
     std::string v;
     for (Label l : opt.voidLabels) v += (v.empty() ? "" : ", ") + std::to_string(l);
-    conditions.push_back("label(s) " + v + " void: " + std::to_string(mesh.nodeCount() - solid.nodeCount()) +
+    conditions.push_back("label(s) " + v + " void: " + std::to_string(mesh.nodeCount() - part.solid.nodeCount()) +
                          " inner nodes follow the walls by harmonic extension");
   }
-  const TetMesh& feMesh = voids ? solid : mesh;
+  const TetMesh& feMesh = voids ? part.solid : mesh;
   std::vector<RegionMaterial> regions;
   for (int l : meshLabelSet) {
     if (opt.voidLabels.count(static_cast<Label>(l))) continue;
@@ -280,17 +214,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
     outcome.solve = solveDynamicRelaxation(model, bc, uFe, dro);
   }
   // Vertex displacements of the whole mesh (quadratic: midside nodes dropped; voids filled).
-  Eigen::Matrix3Xd u = Eigen::Matrix3Xd::Zero(3, mesh.nodeCount());
-  if (voids) {
-    std::vector<bool> known(static_cast<std::size_t>(mesh.nodeCount()), false);
-    for (std::size_t i = 0; i < fullOf.size(); ++i) {
-      u.col(fullOf[i]) = uFe.col(static_cast<Eigen::Index>(i));
-      known[fullOf[i]] = true;
-    }
-    harmonicFill(mesh, known, u);
-  } else {
-    u = uFe.leftCols(mesh.nodeCount());
-  }
+  const Eigen::Matrix3Xd u = voids ? fillVoids(mesh, part, uFe) : Eigen::Matrix3Xd(uFe.leftCols(mesh.nodeCount()));
   stage("solve", t);
   say(outcome.solve.message);
 
@@ -371,25 +295,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   rep.minJacobian = outcome.solve.minJ;
   for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
   rep.drivenNodes = loads.ids.size();
-  rep.modelled = std::to_string(model.elementCount()) + " " + elementName(opt.element) + " tets (" +
-                 num(opt.meshSizeMm) + " mm";
-  for (const auto& [l, sz] : opt.labelSizeMm) rep.modelled += ", label " + std::to_string(l) + " " + num(sz) + " mm";
-  for (const auto& b : mo.refine)
-    rep.modelled += ", " + num(b.sizeMm) + " mm within " + num(b.radiusMm) + " mm of (" + num(b.centreMm.x()) + ", " +
-                    num(b.centreMm.y()) + ", " + num(b.centreMm.z()) + ")";
-  rep.modelled += ") of labels";
-  for (int l : meshLabelSet)
-    if (!opt.voidLabels.count(static_cast<Label>(l))) rep.modelled += " " + std::to_string(l);
-  rep.modelled += ", " + describe(opt.parenchyma);
-  for (const auto& [l, m] : opt.materials)
-    if (meshLabelSet.count(l) && !opt.voidLabels.count(l)) rep.modelled += "; label " + std::to_string(l) + ": " + describe(m);
-  for (Label l : opt.voidLabels) rep.modelled += "; label " + std::to_string(l) + ": void";
-  rep.modelled += std::string(opt.skullContact ? ", frictionless skull contact" : "") +
-                  (opt.fixedInferiorMm > 0 ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed" : "") +
-                  (opt.solver == RegistrationSolver::Newton
-                       ? "; Newton (" + std::to_string(outcome.solve.iterations) + " iterations)"
-                       : "; dynamic relaxation to " + num(opt.toleranceMm) + " mm (" +
-                             std::to_string(outcome.solve.iterations) + " steps)");
+  rep.modelled = modelledSummary(opt, model.elementCount(), mo.refine, meshLabelSet, outcome.solve.iterations);
 
   if (opt.figures) {
     Eigen::Vector3d centre = grid.indexToPhysical(Eigen::Vector3d(grid.size[0], grid.size[1], grid.size[2]) / 2);

@@ -1,0 +1,79 @@
+#include "pipeline/register_summary.h"
+
+#include <cstdio>
+
+#include "materials/bimodular.h"
+
+namespace brainshift {
+
+const char* elementName(TetFormulation f) {
+  switch (f) {
+    case TetFormulation::Linear: return "linear";
+    case TetFormulation::NodalAveragedPressure: return "averaged-pressure";
+    case TetFormulation::Quadratic: return "quadratic";
+    case TetFormulation::QuadraticMeanDilatation: return "quadratic-mean-dilatation";
+  }
+  return "?";
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// Material with its moduli, for the report.
+std::string describe(const Material& m) {
+  char b[128];
+  if (const auto* bm = std::get_if<Bimodular>(&m))
+    std::snprintf(b, sizeof b, "bi-modular, mu %.0f/%.0f Pa (compression/extension)", bm->muCompression,
+                  bm->muExtension);
+  else if (const auto* nh = std::get_if<NeoHookean>(&m))
+    std::snprintf(b, sizeof b, "neo-Hookean, mu %.1f Pa, kappa %.1f Pa", nh->mu, nh->kappa);
+  else
+    std::snprintf(b, sizeof b, "%s", materialName(m).c_str());
+  return b;
+}
+
+nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
+                         int nodes, int tets, const RegistrationOptions& o) {
+  nlohmann::json phases = nlohmann::json::object();
+  for (const auto& p : s.timings) phases[p.name] = p.seconds;
+  nlohmann::json j = {{"status", toString(s.status)},     {"converged", s.converged()},
+                      {"message", s.message},
+                      {"solver", o.solver == RegistrationSolver::Newton ? "newton" : "dynamic-relaxation"},
+                      {"element", elementName(o.element)}, {"iterations", s.iterations},
+                      {"error_estimate_mm", s.errorEstimate}, {"residual_uN", s.residual},
+                      {"min_J", s.minJ},                  {"nodes", nodes},
+                      {"tets", tets},                     {"evidence", loads.summary},
+                      {"boundary_conditions", conditions}, {"solver_phases_s", phases}};
+  if (s.invertedElement >= 0)
+    j["inverted_element"] = {{"id", s.invertedElement},
+                             {"reference_centroid_lps_mm",
+                              {s.invertedPosition[0], s.invertedPosition[1], s.invertedPosition[2]}}};
+  return j;
+}
+
+std::string modelledSummary(const RegistrationOptions& opt, int tets, const std::vector<RefinementBall>& refine,
+                            const std::set<int>& meshLabels, int iterations) {
+  std::string m = std::to_string(tets) + " " + elementName(opt.element) + " tets (" + num(opt.meshSizeMm) + " mm";
+  for (const auto& [l, sz] : opt.labelSizeMm) m += ", label " + std::to_string(l) + " " + num(sz) + " mm";
+  for (const auto& b : refine)
+    m += ", " + num(b.sizeMm) + " mm within " + num(b.radiusMm) + " mm of (" + num(b.centreMm.x()) + ", " +
+         num(b.centreMm.y()) + ", " + num(b.centreMm.z()) + ")";
+  m += ") of labels";
+  for (int l : meshLabels)
+    if (!opt.voidLabels.count(static_cast<Label>(l))) m += " " + std::to_string(l);
+  m += ", " + describe(opt.parenchyma);
+  for (const auto& [l, mat] : opt.materials)
+    if (meshLabels.count(l) && !opt.voidLabels.count(l)) m += "; label " + std::to_string(l) + ": " + describe(mat);
+  for (Label l : opt.voidLabels) m += "; label " + std::to_string(l) + ": void";
+  m += std::string(opt.skullContact ? ", frictionless skull contact" : "") +
+       (opt.fixedInferiorMm > 0 ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed" : "") +
+       (opt.solver == RegistrationSolver::Newton
+            ? "; Newton (" + std::to_string(iterations) + " iterations)"
+            : "; dynamic relaxation to " + num(opt.toleranceMm) + " mm (" + std::to_string(iterations) + " steps)");
+  return m;
+}
+
+}  // namespace brainshift

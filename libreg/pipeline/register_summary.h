@@ -1,0 +1,35 @@
+#pragma once
+// The texts of a registration's outputs that say what was run: solve.json and the report's
+// "modelled" line.
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fem/solve_report.h"
+#include "mesh/image_mesher.h"
+#include "pipeline/intraop_evidence.h"
+#include "pipeline/register_job.h"
+
+namespace brainshift {
+
+/// Name of a tet formulation as the CLI spells it ("averaged-pressure", ...).
+const char* elementName(TetFormulation f);
+
+/// %g formatting.
+std::string num(double v);
+
+/// Material with its moduli, for the report.
+std::string describe(const Material& m);
+
+/// solve.json: status, solver, element, iterations, error estimate, residual, min J, sizes,
+/// evidence, boundary conditions and solver phase times (plus the inverted element, if any).
+nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
+                         int nodes, int tets, const RegistrationOptions& o);
+
+/// The report's "modelled" line: tets, sizes and refinements, labels and their materials,
+/// voids, contact, fixed end, solver with its iterations.
+std::string modelledSummary(const RegistrationOptions& opt, int tets, const std::vector<RefinementBall>& refine,
+                            const std::set<int>& meshLabels, int iterations);
+
+}  // namespace brainshift

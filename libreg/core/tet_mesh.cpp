@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <unordered_map>
 #include <numeric>
+#include <unordered_map>
 #include <vector>
 
 #include "core/morton.h"

@@ -51,7 +51,8 @@ struct ForceWorkspace {
 /// Element bounds of the last stiffnessBound evaluation, kept for re-checks.
 struct StiffnessBoundCache {
   /// Re-evaluate a tet when an entry of F moved by more than this (0.03: at the phantom's
-  /// re-checks 10–90 % of the tets move by more than 0.01, and the cache saved little).
+  /// re-checks 10–90 % of the tets move by more than 0.01, and the cache saved little);
+  /// negative: every tet, every call.
   double tolerance = 0.03;
   std::vector<double> F;    ///< 9 per element (kernel order): F at the last evaluation; empty = none yet
   std::vector<double> bound;  ///< per element (kernel order): the bound evaluated there

@@ -4,6 +4,7 @@ add_library(reg_mesh STATIC
   image_mesher.cpp
   rigid_surface_aabb.cpp
   surface_projection.cpp
+  surface_smoothing.cpp
   harmonic_fill.cpp
   label_surface.cpp
   surface_io.cpp

@@ -13,6 +13,7 @@
 #include "mesh/label_surface.h"
 #include "mesh/surface_io.h"
 #include "mesh/surface_projection.h"
+#include "mesh/surface_smoothing.h"
 #include "report/markups_io.h"
 
 namespace brainshift {
@@ -51,6 +52,20 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
   if (ev.empty()) throw InputError("no intraop evidence given (a surface, landmark pairs or a node-displacement file)");
   std::map<int, Eigen::Vector3d> driven;  // node → displacement; later evidence overrides
   EvidenceLoads out;
+  // Displacements read off a surface carry its faceting and the projection's noise at the
+  // scale of its triangles; on a fine mesh neighbouring nodes would sample that noise as
+  // strain (squashed rim tets). Smooth them on a fixed length scale, the mesh's size aside.
+  auto smoothInto = [&](const std::vector<std::pair<int, Eigen::Vector3d>>& nodeU) {
+    const auto n = static_cast<Eigen::Index>(nodeU.size());
+    Eigen::Matrix3Xd X(3, n), d(3, n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      X.col(k) = mesh.X.col(nodeU[static_cast<std::size_t>(k)].first);
+      d.col(k) = nodeU[static_cast<std::size_t>(k)].second;
+    }
+    const Eigen::Matrix3Xd s = movingLeastSquares(X, d, opt.smoothingMm);
+    for (Eigen::Index k = 0; k < n; ++k) driven[nodeU[static_cast<std::size_t>(k)].first] = s.col(k);
+  };
+  auto smoothed = [&] { return opt.smoothingMm > 0 ? ", smoothed with σ = " + mm(opt.smoothingMm) + " mm" : std::string(); };
 
   if (!ev.brainLabelmap.empty()) {
     const LabelImage L = readLabelImage(ev.brainLabelmap);
@@ -61,6 +76,7 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
     const std::vector<SurfaceProjection> proj = projectOntoSurface(P, s);
     const ImageGeometry& g = L.geometry;
     double maxShift = 0;
+    std::vector<std::pair<int, Eigen::Vector3d>> nodeU;
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       if (proj[k].onBoundary || proj[k].distance <= opt.labelGapMm || proj[k].distance > opt.maxProjectionMm) continue;
       const Eigen::Vector3d ijk = g.physicalToIndex(P.col(static_cast<Eigen::Index>(k)));
@@ -68,17 +84,18 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
                 kk = static_cast<int>(std::lround(ijk.z()));
       if (i < 0 || j < 0 || kk < 0 || i >= g.size[0] || j >= g.size[1] || kk >= g.size[2]) continue;  // not seen
       if (opt.brainLabels.count(L.data[g.linear(i, j, kk)])) continue;  // still brain there: contact's job
-      driven[nodes[k]] = proj[k].closest - P.col(static_cast<Eigen::Index>(k));
+      nodeU.emplace_back(nodes[k], proj[k].closest - P.col(static_cast<Eigen::Index>(k)));
       maxShift = std::max(maxShift, proj[k].distance);
       ++out.labelmapNodes;
     }
+    smoothInto(nodeU);
     if (out.labelmapNodes == 0)
       throw InputError(ev.brainLabelmap.string() + ": the intraop brain outline does not leave the preop one by more "
                        "than " + mm(opt.labelGapMm) + " mm anywhere: no exterior node to drive");
     out.summary.push_back("labelmap " + ev.brainLabelmap.filename().string() + ": " +
                           std::to_string(out.labelmapNodes) +
                           " exterior nodes the brain outline left moved onto it (closest point, max " + mm(maxShift) +
-                          " mm)");
+                          " mm" + smoothed() + ")");
   }
 
   if (!ev.surface.empty()) {
@@ -102,6 +119,7 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
     const double cosMax = std::cos(opt.maxGrazingDeg * M_PI / 180);
     double maxShift = 0;
     int grazing = 0;
+    std::vector<std::pair<int, Eigen::Vector3d>> nodeU;
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       if (proj[k].onBoundary || proj[k].distance > opt.maxProjectionMm) continue;
       // A line along n̄ that grazes the brain surface (steep sides of the exposure) meets
@@ -110,16 +128,18 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
         ++grazing;
         continue;
       }
-      driven[nodes[k]] = proj[k].closest - mesh.X.col(nodes[k]);
+      nodeU.emplace_back(nodes[k], proj[k].closest - mesh.X.col(nodes[k]));
       maxShift = std::max(maxShift, proj[k].distance);
       ++out.surfaceNodes;
     }
+    smoothInto(nodeU);
     if (out.surfaceNodes == 0)
       throw InputError(ev.surface.string() + ": the intraop surface does not touch the brain: no exterior node of the "
                        "preop mesh projects onto it within " + mm(opt.maxProjectionMm) + " mm");
     out.summary.push_back("surface " + ev.surface.filename().string() + ": " + std::to_string(out.surfaceNodes) +
                           " exterior nodes moved onto it (" +
                           (alongNormal ? "along its mean normal" : "closest point") + ", max " + mm(maxShift) + " mm" +
+                          smoothed() +
                           (grazing ? ", " + std::to_string(grazing) + " grazing nodes left to contact" : "") + ")");
   }
 

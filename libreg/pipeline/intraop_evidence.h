@@ -39,6 +39,7 @@ struct EvidenceOptions {
   std::set<Label> brainLabels{1, 2, 3, 4};  ///< brainLabelmap: labels that make up the brain
   double labelGapMm = 1.5;        ///< brainLabelmap: nodes farther than this from the intraop outline, and outside it, are driven, mm
   double labelSmoothingMm = 1.0;  ///< brainLabelmap: σ of the Gaussian smoothing before contouring the outline, mm
+  double smoothingMm = 1.5;       ///< σ of the moving-least-squares smoothing of surface and labelmap displacements (movingLeastSquares), mm; 0: none
   double minDrivenJ = 0.2;        ///< tets whose four nodes are all driven keep J ≥ this, else their nodes are left undriven
 };
 
@@ -67,6 +68,9 @@ struct EvidenceLoads {
 ///   more than labelGapMm from the outline — the cortex sank away from them — move to the
 ///   closest outline point; the rest stay with the skull contact. Nodes whose closest point
 ///   is on the outline's rim (the labelmap's field-of-view edge) are not driven.
+/// - surface and labelmap displacements are smoothed over the driven nodes by moving least
+///   squares with σ = smoothingMm (movingLeastSquares: affine fields kept exactly), so that
+///   the surface's faceting does not enter a fine mesh as strain.
 /// - landmark pairs: the mesh vertex nearest to each preop landmark (which must lie inside
 ///   the mesh) gets the landmark's displacement, overriding a surface value there.
 /// - node file: displacements as given (override both).

@@ -83,6 +83,8 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     if (!(o.evidence.maxProjectionMm > 0)) m.fail("max_projection_mm", "must be > 0");
     o.evidence.maxGrazingDeg = m.number("max_grazing_deg", o.evidence.maxGrazingDeg);
     if (!(o.evidence.maxGrazingDeg > 0 && o.evidence.maxGrazingDeg <= 90)) m.fail("max_grazing_deg", "must be in (0, 90]");
+    o.evidence.smoothingMm = m.number("evidence_smoothing_mm", o.evidence.smoothingMm);
+    if (!(o.evidence.smoothingMm >= 0)) m.fail("evidence_smoothing_mm", "must be ≥ 0 (0: no smoothing)");
     o.labelSizeMm = parseLabelSizes(m, "label_size_mm");
     o.refine = parseRefinement(m, "refine");
     o.evidenceRefineMm = m.number("refine_evidence_mm", 0.0);

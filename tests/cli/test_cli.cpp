@@ -183,6 +183,23 @@ TEST(Cli, XmlDescribesRegisterForSlicerAndRegisterNeedsEvidence) {
                              "<longflag>intraop-surface</longflag>", "<longflag>out</longflag>", "</executable>"})
       EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
   }
+  // Slicer shows the XML's defaults: they must be the command line's (CLI11 prints "=V").
+  const std::string xml = run("register --xml").out, help = run("register --help").out;
+  int defaults = 0;
+  for (std::size_t at = xml.find("<longflag>"); at != std::string::npos; at = xml.find("<longflag>", at + 1)) {
+    const std::size_t b = at + 10, e = xml.find("</longflag>", b), d = xml.find("<default>", e);
+    if (d == std::string::npos || d > xml.find("<longflag>", b)) continue;  // no default before the next flag
+    const std::string flag = xml.substr(b, e - b);
+    const std::string value = xml.substr(d + 9, xml.find("</default>", d) - d - 9);
+    const std::size_t h = help.find("--" + flag + " ");
+    ASSERT_NE(h, std::string::npos) << flag;
+    const std::string line = help.substr(h, help.find('\n', h) - h);
+    const std::size_t eq = line.find('=');
+    ASSERT_NE(eq, std::string::npos) << line;
+    EXPECT_DOUBLE_EQ(std::stod(line.substr(eq + 1)), std::stod(value)) << "--" << flag << ": XML " << value << ", " << line;
+    ++defaults;
+  }
+  EXPECT_GE(defaults, 2);
   const fs::path d = dir();
   const CliRun missing = run("register --out " + (d / "out").string());
   EXPECT_EQ(missing.code, 2) << missing.out;

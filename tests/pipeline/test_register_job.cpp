@@ -345,6 +345,7 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   };
   expectError("\"element\": \"p2\"", "model.element");
   expectError("\"solver\": \"cg\"", "model.solver");
+  expectError("\"evidence_smoothing_mm\": -1", "model.evidence_smoothing_mm");
   expectError("\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 900, \"nu\": 0.5}]", "materials[0]");
   expectError("\"parenchyma\": {\"model\": \"bimodular\", \"labels\": [1]}", "model.parenchyma");
   expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");

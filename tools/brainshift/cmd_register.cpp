@@ -59,7 +59,7 @@ const char* registerXml() {
     <description>Registration model.</description>
     <double>
       <name>meshSize</name><longflag>mesh-size-mm</longflag><label>Mesh size (mm)</label>
-      <description>Tetrahedral mesh cell size.</description><default>4</default>
+      <description>Tetrahedral mesh cell size.</description><default>5</default>
     </double>
     <double>
       <name>tolerance</name><longflag>tolerance-mm</longflag><label>Solver tolerance (mm)</label>
@@ -107,6 +107,7 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--node-displacements", a->in.evidence.nodeDisplacements, "`id ux uy uz` file for mesh nodes")->check(CLI::ExistingFile);
   c->add_option("--mesh-size-mm", a->o.meshSizeMm, "mesh cell size, mm")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--tolerance-mm", a->o.toleranceMm, "DR displacement error bound, mm")->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--evidence-smoothing-mm", a->o.evidence.smoothingMm, "σ of the moving-least-squares smoothing of surface/labelmap displacements over the driven nodes, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_option("--interpolation", a->interpolation, "T1 resampling: linear | bspline")->check(CLI::IsMember({"linear", "bspline"}))->capture_default_str();
   c->add_flag("--no-contact", a->noContact, "no skull contact (undriven surface nodes free)");
   c->add_option("--fixed-inferior-mm", a->o.fixedInferiorMm, "fix the brainstem's exterior nodes this far above its lowest point, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();

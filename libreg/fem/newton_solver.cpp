@@ -304,6 +304,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     const std::vector<double> multStart = mult;
     const std::vector<char> activeStart = active;
     bool ok = true, converged = false;
+    const char* why = "tangent not positive definite or element inverted at the start";  // verbose: why an attempt failed
     inverted = -1;  // an element that inverted in a trial state of this attempt
     solver.preferCholesky();
     double firstR = -1;  // residual at the first iteration of this attempt
@@ -339,6 +340,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         if (chk.invertedElement >= 0) inverted = chk.invertedElement;
         if (k == opt.maxLineSearchHalvings) {
           ok = false;
+          why = "the predictor inverts an element";
           inverted = chk.invertedElement;
         }
       }
@@ -355,6 +357,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         if (q.signedDistance <= opt.contactTolerance) continue;
         const SurfaceQuery q0 = query(k, uStart);
         ok = active[k] || q0.normal.dot(u.col(i) - uStart.col(i)) + q0.signedDistance <= 0.5 * hTypical;
+        if (!ok) why = "the predictor carries a contact node half an element deep";
         u.col(i) = q.closest - X0.col(i);
         active[k] = 1;
         projected = true;
@@ -363,6 +366,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         chk = force(u, f);
         if (chk.invertedElement >= 0 || !f.allFinite()) {
           ok = false;
+          why = "projecting contact nodes inverts an element";
           inverted = chk.invertedElement;
         }
       }
@@ -385,10 +389,12 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         if (firstR < 0) firstR = lastR;
         if ((it >= 4 && lastR > firstR) || cuts >= 3) {
           ok = false;
+          why = cuts >= 3 ? "three line-search cuts below 1/4 in a row" : "residual above the first after 4 iterations";
           break;
         }
         if (!factorAt(u)) {
           ok = false;
+          why = "tangent not positive definite";
           break;
         }
         const Eigen::VectorXd du = solveK(r);
@@ -419,6 +425,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         }
         if (!accepted) {
           ok = false;
+          why = "line search found no descent";
           break;
         }
         u = trial;
@@ -429,8 +436,12 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
                        lastDu, s);
       }
       if (!converged || nc == 0 || contactAccepted(u)) break;
+      if (opt.verbose)
+        std::fprintf(stderr, "Newton λ=%.4f contact update %d: %d of %d nodes active, max penetration %.3e mm\n", target,
+                     aug + 1, activeNodes, nc, penetration);
       if (aug + 1 >= opt.maxContactUpdates) {
         converged = false;
+        why = "contact multipliers not settled within maxContactUpdates";
         break;
       }
       converged = false;  // iterate again with the updated multipliers
@@ -447,6 +458,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       ++steps;
       if (it <= 4) dlam = std::min(1.0, dlam * 2);
     } else {
+      if (opt.verbose)
+        std::fprintf(stderr, "Newton λ=%.4f attempt failed after %d iterations (%s): Δλ %.4g → %.4g\n", target, it,
+                     ok && it >= opt.maxIterationsPerStep ? "iteration budget spent" : why, dlam, 0.5 * dlam);
       u = uStart;
       mult = multStart;
       active = activeStart;

@@ -87,7 +87,7 @@ void addRegisterCommand(CLI::App& app) {
                 parenchyma = "bimodular";
     std::vector<int> voidLabels;
     std::vector<std::string> labelSizes;
-    bool quiet = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
+    bool quiet = false, verbose = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
     double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
     CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr;
   };
@@ -121,6 +121,7 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--refine-evidence-mm", a->o.evidenceRefineMm, "mesh this fine within 15 mm of the evidence, mm (0: off)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c->add_flag("--verbose", a->verbose, "stage lines and the solver's steps/iterations on stderr instead of progress bars");
   c->callback([a] {
     if (a->xml) {
       std::cout << registerXml();
@@ -166,8 +167,8 @@ void addRegisterCommand(CLI::App& app) {
     }
     // Progress bars instead of the library's stage lines; details stay in the report.
     auto bar = std::make_shared<ProgressBar>();
-    if (!a->quiet) o.progress = [bar](const std::string& stage, double f) { bar->update(stage, f); };
-    o.verbose = false;
+    if (!a->quiet && !a->verbose) o.progress = [bar](const std::string& stage, double f) { bar->update(stage, f); };
+    o.verbose = a->verbose;
     const RegistrationOutcome r = runRegistration(in, o, a->out);
     if (!a->quiet) std::fprintf(stderr, "[register] %s\n", r.solve.message.c_str());
     if (!r.solve.converged()) throw NumericalFailure("registration solve did not converge: " + r.solve.message);

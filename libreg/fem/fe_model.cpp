@@ -125,6 +125,15 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
         d->slotVolume[it->second] += g.V0[k];
       }
     }
+    // slot → elements (CSR), for the race-free gather of the averaged J
+    d->slotStart.assign(static_cast<std::size_t>(d->slotCount) + 1, 0);
+    for (int k = 0; k < M; ++k)
+      for (int c = 0; c < 4; ++c) ++d->slotStart[g.slot[c][k] + 1];
+    for (int s = 0; s < d->slotCount; ++s) d->slotStart[s + 1] += d->slotStart[s];
+    d->slotElement.resize(static_cast<std::size_t>(4) * M);
+    std::vector<int> fill(d->slotStart.begin(), d->slotStart.end() - 1);
+    for (int k = 0; k < M; ++k)
+      for (int c = 0; c < 4; ++c) d->slotElement[fill[g.slot[c][k]]++] = k;
   } else {
     auto& g = d->quad;
     g.node.resize(M);
@@ -178,11 +187,13 @@ int FeModel::elementRegion(int e) const { return data_->elementRegion[e]; }
 
 ForceWorkspace FeModel::makeWorkspace() const {
   ForceWorkspace ws;
-  ws.slotSum.assign(static_cast<std::size_t>(data_->slotCount), 0.0);
   ws.slotJ.assign(static_cast<std::size_t>(data_->slotCount), 1.0);
   const std::size_t ni = static_cast<std::size_t>(data_->schedule.interfaceCount());
   ws.interfaceForce.assign(3 * static_cast<std::size_t>(data_->schedule.nodesPerElement) * ni, 0.0);
-  ws.interfaceVolume.assign(ni, 0.0);
+  if (data_->formulation == TetFormulation::NodalAveragedPressure) {
+    ws.x.assign(3 * static_cast<std::size_t>(nodeCount()), 0.0);
+    ws.volume.assign(static_cast<std::size_t>(elementCount()), 0.0);
+  }
   return ws;
 }
 

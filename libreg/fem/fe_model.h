@@ -43,9 +43,10 @@ struct FeModelData;  // precomputed element data (fem/fe_model_data.h)
 
 /// Preallocated buffers of internalForce() (one per solver; not shared between threads).
 struct ForceWorkspace {
-  std::vector<double> slotSum, slotJ;   ///< nodal-averaged J per (node, region) slot
+  std::vector<double> slotJ;            ///< nodal-averaged J per (node, region) slot
   std::vector<double> interfaceForce;   ///< 3·K per interface element
-  std::vector<double> interfaceVolume;  ///< V0·J per interface element (nodal averaging)
+  std::vector<double> volume;           ///< current volume V0·J per element, kernel order (nodal averaging)
+  std::vector<double> x;                ///< current positions X + u, 3 per node (nodal averaging)
 };
 
 /// Element bounds of the last stiffnessBound evaluation, kept for re-checks.

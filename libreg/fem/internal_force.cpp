@@ -64,46 +64,51 @@ ForceCheck FeModel::internalForce(const Eigen::Matrix3Xd& u, Eigen::Matrix3Xd& f
   const bool averaged = d.formulation == TetFormulation::NodalAveragedPressure;
   const bool meanDil = d.formulation == TetFormulation::QuadraticMeanDilatation;
   if (ws.interfaceForce.size() != 3 * static_cast<std::size_t>(sch.nodesPerElement * sch.interfaceCount()) ||
-      (averaged && static_cast<int>(ws.slotSum.size()) != d.slotCount))
+      (averaged && (static_cast<int>(ws.slotJ.size()) != d.slotCount || static_cast<int>(ws.x.size()) != 3 * N ||
+                    static_cast<int>(ws.volume.size()) != d.elementCount())))
     ws = makeWorkspace();
-  double* slotSum = ws.slotSum.data();
   double* slotJ = ws.slotJ.data();
   double* iForce = ws.interfaceForce.data();
-  double* iVol = ws.interfaceVolume.data();
-  const int ib = sch.interfaceBegin, K = sch.nodesPerElement;
+  double* vol = ws.volume.data();
+  double* Xc = ws.x.data();
+  const double* X0 = d.X.data();
+  const int* slotStart = d.slotStart.data();
+  const int* slotElement = d.slotElement.data();
+  const double* slotVolume = d.slotVolume.data();
+  const int K = sch.nodesPerElement;
   kernel::RangeCheck total;
 
 #pragma omp parallel num_threads(d.threads)
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
     kernel::RangeCheck chk;
-#pragma omp for schedule(static)
-    for (int i = 0; i < 3 * N; ++i) Fo[i] = 0.0;
     if (averaged) {
 #pragma omp for schedule(static)
-      for (int s = 0; s < d.slotCount; ++s) slotSum[s] = 0.0;
-      runElementPass(
-          sch, tid, nth,
-          [&](const ElementSchedule::Range& r, bool buffered) {
-            kernel::linearVolumeChange(d.lin, r.begin, r.end, U, slotSum, buffered ? iVol + (r.begin - ib) : nullptr,
-                                       chk);
-          },
-          [&](int row) {
-            for (int e = sch.gatherStart[row]; e < sch.gatherStart[row + 1]; ++e) {
-              const int entry = sch.gatherEntry[e], k = ib + entry / 4;
-              slotSum[d.lin.slot[entry % 4][k]] += iVol[entry / 4];
-            }
-          });
-#pragma omp for schedule(static)
-      for (int s = 0; s < d.slotCount; ++s) slotJ[s] = slotSum[s] / d.slotVolume[s];
-    } else {
+      for (int i = 0; i < 3 * N; ++i) {
+        Fo[i] = 0.0;
+        Xc[i] = X0[i] + U[i];
+      }
+      // Same element split as the force pass: each thread's volumes stay in its cache.
+      for (int p = tid; p < sch.threads; p += nth) {
+        for (const auto& r : sch.privateRanges[p]) kernel::linearVolumes(d.lin, r.begin, r.end, Xc, vol);
+        for (const auto& r : sch.interfaceRanges[p]) kernel::linearVolumes(d.lin, r.begin, r.end, Xc, vol);
+      }
 #pragma omp barrier
+#pragma omp for schedule(static)
+      for (int s = 0; s < d.slotCount; ++s) {
+        double v = 0;
+        for (int j = slotStart[s]; j < slotStart[s + 1]; ++j) v += vol[slotElement[j]];
+        slotJ[s] = v / slotVolume[s];
+      }
+    } else {
+#pragma omp for schedule(static)
+      for (int i = 0; i < 3 * N; ++i) Fo[i] = 0.0;
     }
     runElementPass(
         sch, tid, nth,
         [&](const ElementSchedule::Range& r, bool buffered) {
           const KernelRegion& reg = d.regions[r.region];
-          double* out = buffered ? iForce + 3 * K * (r.begin - ib) : nullptr;
+          double* out = buffered ? iForce + 3 * K * (r.begin - sch.interfaceBegin) : nullptr;
           std::visit(
               [&](const auto& mat) {
                 using M = std::decay_t<decltype(mat)>;
@@ -118,13 +123,18 @@ ForceCheck FeModel::internalForce(const Eigen::Matrix3Xd& u, Eigen::Matrix3Xd& f
               reg.material);
         },
         [&](int row) {
+          // Sum in registers: through fn, every add would wait for the previous store.
           double* fn = Fo + 3 * sch.gatherNode[row];
+          double s0 = fn[0], s1 = fn[1], s2 = fn[2];
           for (int e = sch.gatherStart[row]; e < sch.gatherStart[row + 1]; ++e) {
             const double* src = iForce + 3 * sch.gatherEntry[e];
-            fn[0] += src[0];
-            fn[1] += src[1];
-            fn[2] += src[2];
+            s0 += src[0];
+            s1 += src[1];
+            s2 += src[2];
           }
+          fn[0] = s0;
+          fn[1] = s1;
+          fn[2] = s2;
         });
 #pragma omp critical(brainshift_force_check)
     {

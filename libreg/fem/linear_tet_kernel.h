@@ -91,39 +91,28 @@ inline void checkJ(const double* J, int n, int s0, RangeCheck& chk) {
       }
 }
 
-/// Pass 1 of nodal averaging: slotSum[s] += V0 J for every corner slot, or, for
-/// interface ranges (vjOut ≠ nullptr), V0 J into vjOut[k − begin].
-inline void linearVolumeChange(const LinearTetData& g, int begin, int end, const double* __restrict u,
-                               double* __restrict slotSum, double* __restrict vjOut, RangeCheck& chk) {
-  BRAINSHIFT_LINEAR_TET_POINTERS(g);
-  const int* __restrict s0p = g.slot[0].data();
-  const int* __restrict s1p = g.slot[1].data();
-  const int* __restrict s2p = g.slot[2].data();
-  const int* __restrict s3p = g.slot[3].data();
-  alignas(64) double vj[kBlock], jb[kBlock];
-  for (int s0 = begin; s0 < end; s0 += kBlock) {
-    const int n = std::min(kBlock, end - s0);
-    // Plain loop + ivdep rather than `omp simd`: local arrays must be scalarised after
-    // inlining, which OpenMP's early privatisation of them would prevent.
+/// Pass 1 of nodal averaging: the current volume V0 J = det[x1 − x0, x2 − x0, x3 − x0] / 6
+/// of kernel slots [begin, end) into vol[k], from the current positions x = X + u (no
+/// shape-function data to stream; the force pass checks J). The slots then gather their
+/// elements' volumes (no scatter: each add would wait for the previous one's store).
+inline void linearVolumes(const LinearTetData& g, int begin, int end, const double* __restrict x,
+                          double* __restrict vol) {
+  const int* __restrict n0p = g.node[0].data();
+  const int* __restrict n1p = g.node[1].data();
+  const int* __restrict n2p = g.node[2].data();
+  const int* __restrict n3p = g.node[3].data();
 #pragma GCC ivdep
-    for (int i = 0; i < n; ++i) {
-      double F[9];
-      BRAINSHIFT_LINEAR_TET_F(s0 + i, u, F);
-      const double J = det3(F);
-      jb[i] = J;
-      vj[i] = v0_[s0 + i] * J;
+  for (int k = begin; k < end; ++k) {
+    const int i0 = 3 * n0p[k], i1 = 3 * n1p[k], i2 = 3 * n2p[k], i3 = 3 * n3p[k];
+    double D[9];  // row-major: row c = coordinate c, column a = edge a
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {
+      const double x0 = x[i0 + c];
+      D[3 * c] = x[i1 + c] - x0;
+      D[3 * c + 1] = x[i2 + c] - x0;
+      D[3 * c + 2] = x[i3 + c] - x0;
     }
-    checkJ(jb, n, s0, chk);
-    if (vjOut) {
-      for (int i = 0; i < n; ++i) vjOut[s0 - begin + i] = vj[i];
-      continue;
-    }
-    for (int i = 0; i < n; ++i) {
-      slotSum[s0p[s0 + i]] += vj[i];
-      slotSum[s1p[s0 + i]] += vj[i];
-      slotSum[s2p[s0 + i]] += vj[i];
-      slotSum[s3p[s0 + i]] += vj[i];
-    }
+    vol[k] = det3(D) * (1.0 / 6.0);
   }
 }
 

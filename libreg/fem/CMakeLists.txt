@@ -36,7 +36,7 @@ target_link_libraries(reg_fem PUBLIC reg_core reg_materials Eigen3::Eigen OpenMP
 if(BRAINSHIFT_HAVE_CHOLMOD)
   target_include_directories(reg_fem SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(reg_fem PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
-  target_compile_definitions(reg_fem PRIVATE BRAINSHIFT_HAVE_CHOLMOD=1)
+  target_compile_definitions(reg_fem PUBLIC BRAINSHIFT_HAVE_CHOLMOD=1)  # PUBLIC: tests of CHOLMOD-only behaviour
 endif()
 # Full-width AVX-512 for the element loops where the CPU has it (GCC defaults to 256 bits).
 target_compile_options(reg_fem PRIVATE $<$<BOOL:${BRAINSHIFT_NATIVE}>:-mprefer-vector-width=512>)

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <string>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -23,6 +25,38 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // SPD direct solver with an indefinite fallback; the symbolic analysis is done once.
 class SparseSolver {
  public:
+  /// Symbolic analysis of K's pattern (once): CHOLMOD's fill-reducing ordering and its
+  /// prediction of the factor, bytes of numeric values (NaN without CHOLMOD).
+  double analyze(const Eigen::SparseMatrix<double>& K) {
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+    if (!llt_) {
+      // Supernodal for large factors. Simplicial when CHOLMOD's own rule says so (flops /
+      // nnz(L) below supernodal_switch, which Eigen's supernodal wrapper bypasses) or
+      // when the factorisation is small (< 1e8 flops, tens of ms simplicial): there the
+      // many small BLAS calls of the supernodal method cost more than the flops, and
+      // their threads far more when other processes compete for the cores.
+      llt_ = std::make_unique<Cholmod>();
+      llt_->cholmod().print = 0;  // "not positive definite" is an expected outcome here
+      llt_->setMode(Eigen::CholmodSupernodalLLt);
+      llt_->analyzePattern(K);
+      const cholmod_common& cm = llt_->cholmod();
+      flops_ = cm.fl;
+      simplicial_ = cm.fl < 1e8 || cm.fl < cm.supernodal_switch * cm.lnz;
+      if (simplicial_) {
+        llt_->setMode(Eigen::CholmodSimplicialLLt);
+        llt_->analyzePattern(K);
+      }
+      // values (+ row indices, simplicial); a supernodal factor stores its dense blocks
+      const cholmod_factor* L = llt_->factor();
+      factorBytes_ = L && L->is_super ? 8.0 * static_cast<double>(L->xsize) : 12.0 * llt_->cholmod().lnz;
+    }
+#else
+    (void)K;
+#endif
+    return factorBytes_;
+  }
+  double flops() const { return flops_; }
+
   /// Cholesky of K. When K is not positive definite (away from a stable equilibrium),
   /// Cholesky of K + σ diag|K| with growing σ (a descent direction for the line search);
   /// as a last resort, if allowIndefinite, LDLᵀ of K itself.
@@ -30,23 +64,7 @@ class SparseSolver {
     shifted_ = false;
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (!useLdlt_) {
-      if (!llt_) {
-        // Supernodal for large factors. Simplicial when CHOLMOD's own rule says so (flops /
-        // nnz(L) below supernodal_switch, which Eigen's supernodal wrapper bypasses) or
-        // when the factorisation is small (< 1e8 flops, tens of ms simplicial): there the
-        // many small BLAS calls of the supernodal method cost more than the flops, and
-        // their threads far more when other processes compete for the cores.
-        llt_ = std::make_unique<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower>>();
-        llt_->cholmod().print = 0;  // "not positive definite" is an expected outcome here
-        llt_->setMode(Eigen::CholmodSupernodalLLt);
-        llt_->analyzePattern(K);
-        const cholmod_common& cm = llt_->cholmod();
-        simplicial_ = cm.fl < 1e8 || cm.fl < cm.supernodal_switch * cm.lnz;
-        if (simplicial_) {
-          llt_->setMode(Eigen::CholmodSimplicialLLt);
-          llt_->analyzePattern(K);
-        }
-      }
+      analyze(K);
       llt_->factorize(K);
       if (llt_->info() == Eigen::Success) {
         lastLlt_ = true;
@@ -101,13 +119,29 @@ class SparseSolver {
 
  private:
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
-  std::unique_ptr<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower>> llt_;
+  // Eigen's wrapper, with its symbolic factor readable (for the memory prediction).
+  struct Cholmod : Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> {
+    const cholmod_factor* factor() const { return m_cholmodFactor; }
+  };
+  std::unique_ptr<Cholmod> llt_;
 #endif
+  double factorBytes_ = std::numeric_limits<double>::quiet_NaN(), flops_ = std::numeric_limits<double>::quiet_NaN();
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
   bool ldltAnalyzed_ = false, lastLlt_ = false, usedLdlt_ = false, useLdlt_ = false, shifted_ = false;
   bool simplicial_ = false;
   int shifts_ = 0;
 };
+
+// MemAvailable of /proc/meminfo, bytes (NaN where unreadable).
+double availableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024.0;
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 struct Timers {
   double assemble = 0, factorize = 0, solve = 0, force = 0;
@@ -135,6 +169,25 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   for (const auto& r : model.regions()) modulus = std::max(modulus, smallStrainModuli(r.material).pWave());
   const double hTypical = std::cbrt(model.elementVolume(model.elementCount() / 2));
   const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
+  // A factor that does not fit would end in the kernel's OOM killer (or swap for hours):
+  // refuse before factorising, from CHOLMOD's symbolic prediction.
+  {
+    const double need = solver.analyze(T.matrix());
+    const double limit = opt.maxFactorBytes > 0 ? opt.maxFactorBytes : 0.75 * availableMemoryBytes();
+    if (need > limit) {  // false when either is NaN (no prediction, or no /proc/meminfo)
+      rep.status = SolveStatus::OutOfMemory;
+      rep.timings.push_back({"setup", since(tStart)});
+      std::ostringstream os;
+      os << "Newton: OutOfMemory: the Cholesky factor of the " << nf << "-DOF tangent would take "
+         << need / 1e9 << " GB (CHOLMOD's symbolic analysis; " << solver.flops() / 1e12 << " TFlop per factorisation), above the "
+         << limit / 1e9 << " GB allowed (NewtonOptions::maxFactorBytes, default 3/4 of MemAvailable); nothing was factorised. "
+         << "Use dynamic relaxation, or a coarser mesh";
+      rep.message = os.str();
+      rep.minJ = 1;
+      if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
+      return rep;  // u = 0: finite
+    }
+  }
   rep.timings.push_back({"setup", since(tStart)});
 
   // --- frictionless contact: penalty + augmented Lagrangian multipliers -------------
@@ -496,6 +549,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
      << " load steps (reached load " << lam << "), last |du| " << lastDu << " mm, residual " << rep.residual
      << " uN, min J " << rep.minJ << ", " << solver.name();
   if (solver.shifts()) os << " (" << solver.shifts() << " shifted factorisations)";
+  const double factorBytes = solver.analyze(T.matrix());
+  if (std::isfinite(factorBytes))
+    os << ", factor " << factorBytes / 1e9 << " GB and " << solver.flops() / 1e12 << " TFlop (symbolic analysis)";
   if (nc > 0)
     os << "; contact: " << activeNodes << " of " << nc << " nodes active, max penetration " << penetration << " mm after "
        << contactUpdates << " multiplier updates";

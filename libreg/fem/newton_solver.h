@@ -22,6 +22,9 @@ struct NewtonOptions {
   double contactPenalty = 1e3;          ///< penalty stiffness / (largest P-wave modulus × typical element size)
   double contactTolerance = 1e-6;       ///< mm: largest penetration accepted at convergence
   int maxContactUpdates = 30;           ///< augmented-Lagrangian multiplier updates per load step
+  /// Bytes the Cholesky factor may take (CHOLMOD's symbolic prediction, made before any
+  /// factorisation); above it the solve stops with OutOfMemory. 0 = ¾ of MemAvailable.
+  double maxFactorBytes = 0;
 };
 
 /// Solves for the static displacement u (mm, 3×nodeCount; output, starts from 0).
@@ -33,6 +36,7 @@ struct NewtonOptions {
 /// increment. K is factorised with CHOLMOD's Cholesky (supernodal for large factors,
 /// simplicial for small ones), falling back to Eigen's SimplicialLDLT when K is not positive
 /// definite. The returned u is always finite: the last converged load step on failure.
+/// A factor predicted larger than maxFactorBytes gives OutOfMemory before any work.
 ///
 /// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
 /// distance of contact node i outside the surface (normal n_i at the closest point) and

@@ -8,6 +8,7 @@ const char* toString(SolveStatus s) {
     case SolveStatus::MaxIterations: return "MaxIterations";
     case SolveStatus::Diverged: return "Diverged";
     case SolveStatus::InvertedElement: return "InvertedElement";
+    case SolveStatus::OutOfMemory: return "OutOfMemory";
   }
   return "?";
 }

@@ -166,6 +166,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     NewtonOptions o;
     if (scene.solver.loadSteps > 0) o.initialLoadSteps = scene.solver.loadSteps;
     if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
+    o.maxFactorBytes = scene.solver.maxFactorGb * 1e9;
     o.verbose = verbose;
     o.contact = {skull.get(), loads.contactNodes};
     rep.solve = solveNewton(model, bc, u, o);

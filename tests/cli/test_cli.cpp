@@ -165,6 +165,34 @@ TEST(Cli, FailedSolveExitsFourWithReportButNoResult) {
   EXPECT_EQ(ss.str().find("nan"), std::string::npos) << "no NaN in the report";
 }
 
+// Newton whose Cholesky factor is predicted above solver.max_factor_gb: exit 4, the report
+// says OutOfMemory, no result. A negative limit is a scene error naming the key.
+TEST(Cli, NewtonAboveTheFactorLimitExitsFourWithOutOfMemory) {
+  const fs::path d = dir();
+  writeBox(d / "box.vtk");
+  ASSERT_EQ(run("mesh --surface " + (d / "box.vtk").string() + " --size-mm 4 --out " + (d / "box.vtu").string()).code, 0);
+  for (const char* limit : {"1e-9", "-1"}) {
+    writeBlockScene(d / "scene.json", -1.0);
+    std::stringstream scene;
+    scene << std::ifstream(d / "scene.json").rdbuf();
+    std::string text = scene.str();
+    text.insert(text.rfind('}'), std::string(R"(, "solver": {"type": "newton", "max_factor_gb": )") + limit + "}");
+    std::ofstream(d / "scene.json") << text;
+    const fs::path out = d / (std::string("out") + limit);
+    const CliRun r = run("solve --scene " + (d / "scene.json").string() + " --out " + out.string() + " --quiet");
+    if (std::string(limit) == "-1") {
+      EXPECT_EQ(r.code, 3) << r.out;
+      EXPECT_NE(r.out.find("solver.max_factor_gb"), std::string::npos) << r.out;
+      continue;
+    }
+    EXPECT_EQ(r.code, 4) << r.out;
+    EXPECT_FALSE(fs::exists(out / "result.vtu"));
+    std::stringstream report;
+    report << std::ifstream(out / "solve.json").rdbuf();
+    EXPECT_NE(report.str().find("OutOfMemory"), std::string::npos) << report.str();
+  }
+}
+
 TEST(Cli, BadSceneExitsThreeNamingTheKey) {
   const fs::path d = dir();
   std::ofstream(d / "scene.json") << R"({"mesh": {"file": "nope.vtu"}, "materials": [], "boundary_conditions": []})";

@@ -2,6 +2,7 @@
 
 #include "fem/dynamic_relaxation.h"
 #include "fem/newton_solver.h"
+#include "fem/tangent_stiffness.h"
 #include "fem_test_util.h"
 #include "materials/uniaxial.h"
 #include "uniaxial_block.h"
@@ -113,4 +114,40 @@ TEST(NewtonSolver, ElementDrivenToInversionIsReported) {
   EXPECT_GE(rep.invertedElement, 0);
   EXPECT_TRUE(u.allFinite());
   std::printf("%s\n", rep.message.c_str());
+}
+
+// A factor predicted above NewtonOptions::maxFactorBytes stops the solve before any
+// factorisation, with a status and a message that names the option; the prediction lies
+// between the tangent's own nonzeros and a dense lower triangle.
+TEST(NewtonSolver, FactorAboveTheMemoryLimitIsRefusedBeforeFactorising) {
+#ifndef BRAINSHIFT_HAVE_CHOLMOD
+  GTEST_SKIP() << "the prediction is CHOLMOD's symbolic analysis";
+#endif
+  const TetMesh mesh = jitteredBox(4, 2.0);
+  const FeModel model(mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}});
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    if (mesh.X(2, n) < 1e-9) bc.fixedNodes.push_back(n);
+    if (mesh.X(2, n) > 8 - 1e-9) bc.prescribed.push_back({n, Eigen::Vector3d(0, 0, -0.5), {false, false, true}});
+  }
+  NewtonOptions o;
+  o.maxFactorBytes = 1e3;
+  Eigen::Matrix3Xd u;
+  const SolveReport rep = solveNewton(model, bc, u, o);
+  EXPECT_EQ(rep.status, SolveStatus::OutOfMemory) << rep.message;
+  EXPECT_STREQ(toString(rep.status), "OutOfMemory");
+  EXPECT_NE(rep.message.find("maxFactorBytes"), std::string::npos) << rep.message;
+  EXPECT_TRUE(u.allFinite());
+  EXPECT_EQ(u.cwiseAbs().maxCoeff(), 0.0);
+  const std::string key = "would take ";
+  const std::size_t at = rep.message.find(key);
+  ASSERT_NE(at, std::string::npos) << rep.message;
+  const double predicted = std::stod(rep.message.substr(at + key.size())) * 1e9;
+  const TangentStiffness T(model, resolveBoundaryConditions(model, bc));
+  const double n = T.freeCount();
+  EXPECT_GE(predicted, 8.0 * static_cast<double>(T.matrix().nonZeros()));
+  EXPECT_LE(predicted, 12.0 * n * (n + 1) / 2);
+  o.maxFactorBytes = 1e10;
+  const SolveReport ok = solveNewton(model, bc, u, o);
+  EXPECT_EQ(ok.status, SolveStatus::Converged) << ok.message;
 }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -109,12 +110,14 @@ int main(int argc, char** argv) {
       const double tNewton = since(t);
       rusage ru{};
       getrusage(RUSAGE_SELF, &ru);  // peak of the process so far: Newton's factor dominates it
-      const double diff = (u - un).colwise().norm().maxCoeff();
+      // Only a converged Newton solution is a reference (an OutOfMemory one is u = 0).
+      const double diff = rn.converged() ? (u - un).colwise().norm().maxCoeff() : NAN;
       std::printf("%7s Newton: %s after %d iterations, %.1f s, peak RSS %.0f MB; max |u_DR - u_Newton| %.4f mm\n", "",
                   toString(rn.status), rn.iterations, tNewton, ru.ru_maxrss / 1024.0, diff);
+      if (!rn.converged()) std::printf("%7s %s\n", "", rn.message.c_str());
       std::fflush(stdout);
-      out << ',' << tNewton << ',' << rn.iterations << ',' << toString(rn.status) << ',' << ru.ru_maxrss / 1024.0 << ','
-          << diff;
+      out << ',' << tNewton << ',' << rn.iterations << ',' << toString(rn.status) << ',' << ru.ru_maxrss / 1024.0 << ',';
+      if (rn.converged()) out << diff;
     } else {
       out << ",,,,,";
     }

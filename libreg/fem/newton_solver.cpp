@@ -1,5 +1,7 @@
 #include "fem/newton_solver.h"
 
+#include <omp.h>
+
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <chrono>
@@ -25,6 +27,10 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // SPD direct solver with an indefinite fallback; the symbolic analysis is done once.
 class SparseSolver {
  public:
+  /// threads: OpenMP (and so OpenMP-BLAS) threads of the numeric factorisation; 0 = one
+  /// below kThreadedFactorFlops per factorisation, all above.
+  explicit SparseSolver(int threads) : threads_(threads) {}
+  static constexpr double kThreadedFactorFlops = 1e12;
   /// Symbolic analysis of K's pattern (once): CHOLMOD's fill-reducing ordering and its
   /// prediction of the factor, bytes of numeric values (NaN without CHOLMOD).
   double analyze(const Eigen::SparseMatrix<double>& K) {
@@ -56,6 +62,21 @@ class SparseSolver {
     return factorBytes_;
   }
   double flops() const { return flops_; }
+  int factorThreads() const { return usedThreads_; }  ///< threads of the last factorisation (0: none yet)
+
+  // CHOLMOD's numeric factorisation under omp_set_num_threads(threads_) (OpenBLAS's OpenMP
+  // build takes its thread count from it), restored afterwards.
+  void factorizeWithThreads(const Eigen::SparseMatrix<double>& K) {
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+    const int saved = omp_get_max_threads();
+    usedThreads_ = threads_ > 0 ? threads_ : (flops_ < kThreadedFactorFlops ? 1 : saved);
+    omp_set_num_threads(usedThreads_);
+    llt_->factorize(K);
+    omp_set_num_threads(saved);
+#else
+    (void)K;
+#endif
+  }
 
   /// Cholesky of K. When K is not positive definite (away from a stable equilibrium),
   /// Cholesky of K + σ diag|K| with growing σ (a descent direction for the line search);
@@ -65,7 +86,7 @@ class SparseSolver {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (!useLdlt_) {
       analyze(K);
-      llt_->factorize(K);
+      factorizeWithThreads(K);
       if (llt_->info() == Eigen::Success) {
         lastLlt_ = true;
         return true;
@@ -76,7 +97,7 @@ class SparseSolver {
           double& d = Ks.valuePtr()[Ks.outerIndexPtr()[c]];
           d += sigma * std::abs(d);
         }
-        llt_->factorize(Ks);
+        factorizeWithThreads(Ks);
         if (llt_->info() == Eigen::Success) {
           lastLlt_ = true;
           shifted_ = true;
@@ -130,6 +151,7 @@ class SparseSolver {
   bool ldltAnalyzed_ = false, lastLlt_ = false, usedLdlt_ = false, useLdlt_ = false, shifted_ = false;
   bool simplicial_ = false;
   int shifts_ = 0;
+  int threads_ = 0, usedThreads_ = 0;
 };
 
 // MemAvailable of /proc/meminfo, bytes (NaN where unreadable).
@@ -158,7 +180,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   TangentStiffness T(model, dofs);
   const std::vector<int>& freeOf = T.freeIndex();
   const int nf = T.freeCount();
-  SparseSolver solver;
+  SparseSolver solver(opt.factorThreads);
   ForceWorkspace ws = model.makeWorkspace();
   Eigen::Matrix3Xd f(3, N), fp(3, N), fm(3, N);
   Timers tm;
@@ -552,6 +574,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   const double factorBytes = solver.analyze(T.matrix());
   if (std::isfinite(factorBytes))
     os << ", factor " << factorBytes / 1e9 << " GB and " << solver.flops() / 1e12 << " TFlop (symbolic analysis)";
+  if (solver.factorThreads() > 0) os << ", factorised on " << solver.factorThreads() << " thread(s)";
   if (nc > 0)
     os << "; contact: " << activeNodes << " of " << nc << " nodes active, max penetration " << penetration << " mm after "
        << contactUpdates << " multiplier updates";

@@ -25,6 +25,12 @@ struct NewtonOptions {
   /// Bytes the Cholesky factor may take (CHOLMOD's symbolic prediction, made before any
   /// factorisation); above it the solve stops with OutOfMemory. 0 = ¾ of MemAvailable.
   double maxFactorBytes = 0;
+  /// OpenMP / BLAS threads of the Cholesky factorisation; 0 (automatic) = one thread when
+  /// CHOLMOD predicts under 1e12 flops per factorisation, all threads above. On the 2-vCPU
+  /// benchmark machine a second thread slowed small factorisations (6 mm phantom, factorise
+  /// 17.0 s against 10.7 s; 4 mm, 0.36 TFlop: 101 s against 81 s): the threads spin between
+  /// CHOLMOD's many small BLAS calls. At 3 mm (2.1 TFlop) it gained 15–35 %.
+  int factorThreads = 0;
 };
 
 /// Solves for the static displacement u (mm, 3×nodeCount; output, starts from 0).

@@ -301,6 +301,8 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (v.loadSteps < 0) o.fail("load_steps", "must be ≥ 0");
     v.maxFactorGb = o.number("max_factor_gb", v.maxFactorGb);
     if (!(v.maxFactorGb >= 0)) o.fail("max_factor_gb", "must be ≥ 0 (0: ¾ of the available memory)");
+    v.factorThreads = o.integer("factor_threads", v.factorThreads);
+    if (v.factorThreads < 0) o.fail("factor_threads", "must be ≥ 0 (0: automatic)");
     v.durationS = o.number("duration_s", v.durationS);
     if (v.durationS < 0) o.fail("duration_s", "must be ≥ 0");
     if (v.type == "explicit" && !(v.durationS > 0)) o.fail("duration_s", "explicit dynamics needs a duration > 0");

@@ -167,6 +167,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     if (scene.solver.loadSteps > 0) o.initialLoadSteps = scene.solver.loadSteps;
     if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
     o.maxFactorBytes = scene.solver.maxFactorGb * 1e9;
+    o.factorThreads = scene.solver.factorThreads;
     o.verbose = verbose;
     o.contact = {skull.get(), loads.contactNodes};
     rep.solve = solveNewton(model, bc, u, o);

@@ -120,6 +120,12 @@ TEST(Scene, BadInputNamesTheKey) {
   j["solver"]["type"] = "magic";
   expectError(j, "solver.type");
   j = goodScene();
+  j["solver"]["max_factor_gb"] = -1;
+  expectError(j, "solver.max_factor_gb: must be ≥ 0");
+  j = goodScene();
+  j["solver"]["factor_threads"] = -2;
+  expectError(j, "solver.factor_threads: must be ≥ 0");
+  j = goodScene();
   j["materials"][0]["model"] = "jelly";
   expectError(j, "materials[0].model");
   EXPECT_THROW(parseScene("{ not json", kDir / "scene.json"), InputError);

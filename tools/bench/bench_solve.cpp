@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
       std::printf("%7s Newton: %s after %d iterations, %.1f s, peak RSS %.0f MB; max |u_DR - u_Newton| %.4f mm\n", "",
                   toString(rn.status), rn.iterations, tNewton, ru.ru_maxrss / 1024.0, diff);
       if (!rn.converged()) std::printf("%7s %s\n", "", rn.message.c_str());
+      std::fprintf(stderr, "  Newton phases:");
+      for (const auto& phase : rn.timings) std::fprintf(stderr, " %s %.3f s", phase.name.c_str(), phase.seconds);
+      std::fprintf(stderr, "\n");
       std::fflush(stdout);
       out << ',' << tNewton << ',' << rn.iterations << ',' << toString(rn.status) << ',' << ru.ru_maxrss / 1024.0 << ',';
       if (rn.converged()) out << diff;

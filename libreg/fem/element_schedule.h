@@ -8,7 +8,8 @@
 // per-element buffer, summed afterwards node by node through a precomputed
 // node → (element, corner) CSR table. One pass therefore needs a single barrier, and no
 // atomics. Within every part elements are grouped by region, so material dispatch
-// happens once per range, not per element.
+// happens once per range, not per element. (The averaged-pressure volume pass writes one
+// value per element and gathers per slot: it reuses only the split, not the buffers.)
 #include <Eigen/Core>
 #include <vector>
 

@@ -54,7 +54,7 @@ struct FeModelData {
   std::vector<double> slotVolume;  ///< Σ V0 of the slot's elements, mm³
   std::vector<int> slotNode;       ///< node of each slot
   std::vector<int> slotStart;      ///< CSR row starts into slotElement (slotCount + 1)
-  std::vector<int> slotElement;    ///< kernel slots of each slot's elements
+  std::vector<int> slotElement;    ///< kernel indices of the elements of each (node, region) slot
   std::vector<double> lmaxS;       ///< kernel order × quadrature point: λmax(Σ_a ∂N_a ∂N_aᵀ / m_a)
 
   bool quadratic() const {

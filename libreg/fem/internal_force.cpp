@@ -88,7 +88,8 @@ ForceCheck FeModel::internalForce(const Eigen::Matrix3Xd& u, Eigen::Matrix3Xd& f
         Fo[i] = 0.0;
         Xc[i] = X0[i] + U[i];
       }
-      // Same element split as the force pass: each thread's volumes stay in its cache.
+      // The force pass's element split: a thread writes the volumes of the tets it will
+      // later compute forces for (the slot sums read across the split).
       for (int p = tid; p < sch.threads; p += nth) {
         for (const auto& r : sch.privateRanges[p]) kernel::linearVolumes(d.lin, r.begin, r.end, Xc, vol);
         for (const auto& r : sch.interfaceRanges[p]) kernel::linearVolumes(d.lin, r.begin, r.end, Xc, vol);

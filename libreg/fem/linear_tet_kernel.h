@@ -112,7 +112,7 @@ inline void linearVolumes(const LinearTetData& g, int begin, int end, const doub
       D[3 * c + 1] = x[i2 + c] - x0;
       D[3 * c + 2] = x[i3 + c] - x0;
     }
-    vol[k] = det3(D) * (1.0 / 6.0);
+    vol[k] = det3(D) / 6.0;  // as V0 (not bit-identical to V0 det F: J̄ carries round-off ~ε|X|/h)
   }
 }
 

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <string>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <string>
 
 #include "fem/tangent_stiffness.h"
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
@@ -32,7 +32,8 @@ class SparseSolver {
   explicit SparseSolver(int threads) : threads_(threads) {}
   static constexpr double kThreadedFactorFlops = 1e12;
   /// Symbolic analysis of K's pattern (once): CHOLMOD's fill-reducing ordering and its
-  /// prediction of the factor, bytes of numeric values (NaN without CHOLMOD).
+  /// prediction of the factor, bytes of numeric values (NaN without CHOLMOD; +inf when the
+  /// analysis itself ran out of memory).
   double analyze(const Eigen::SparseMatrix<double>& K) {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (!llt_) {
@@ -52,9 +53,15 @@ class SparseSolver {
         llt_->setMode(Eigen::CholmodSimplicialLLt);
         llt_->analyzePattern(K);
       }
-      // values (+ row indices, simplicial); a supernodal factor stores its dense blocks
+      // values (+ row indices, simplicial); a supernodal factor stores its dense blocks.
+      // A lower bound of what the factorisation allocates (integer arrays, workspace).
       const cholmod_factor* L = llt_->factor();
-      factorBytes_ = L && L->is_super ? 8.0 * static_cast<double>(L->xsize) : 12.0 * llt_->cholmod().lnz;
+      if (!L || llt_->cholmod().status < CHOLMOD_OK) {
+        factorBytes_ = std::numeric_limits<double>::infinity();  // the analysis itself ran out of memory
+        outOfMemory_ = true;
+      } else {
+        factorBytes_ = L->is_super ? 8.0 * static_cast<double>(L->xsize) : 12.0 * llt_->cholmod().lnz;
+      }
     }
 #else
     (void)K;
@@ -62,6 +69,9 @@ class SparseSolver {
     return factorBytes_;
   }
   double flops() const { return flops_; }
+  double factorBytes() const { return factorBytes_; }  ///< the prediction of analyze()
+  /// CHOLMOD ran out of memory (analysis or numeric factorisation): the factor is unusable.
+  bool outOfMemory() const { return outOfMemory_; }
   int factorThreads() const { return usedThreads_; }  ///< threads of the last factorisation (0: none yet)
 
   // CHOLMOD's numeric factorisation under omp_set_num_threads(threads_) (OpenBLAS's OpenMP
@@ -73,6 +83,8 @@ class SparseSolver {
     omp_set_num_threads(usedThreads_);
     llt_->factorize(K);
     omp_set_num_threads(saved);
+    // Eigen reports Success unless CHOLMOD found a non-positive pivot; out of memory shows only here.
+    if (llt_->cholmod().status == CHOLMOD_OUT_OF_MEMORY) outOfMemory_ = true;
 #else
     (void)K;
 #endif
@@ -86,7 +98,9 @@ class SparseSolver {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
     if (!useLdlt_) {
       analyze(K);
+      if (outOfMemory_) return false;
       factorizeWithThreads(K);
+      if (outOfMemory_) return false;
       if (llt_->info() == Eigen::Success) {
         lastLlt_ = true;
         return true;
@@ -98,6 +112,7 @@ class SparseSolver {
           d += sigma * std::abs(d);
         }
         factorizeWithThreads(Ks);
+        if (outOfMemory_) return false;
         if (llt_->info() == Eigen::Success) {
           lastLlt_ = true;
           shifted_ = true;
@@ -152,17 +167,28 @@ class SparseSolver {
   bool simplicial_ = false;
   int shifts_ = 0;
   int threads_ = 0, usedThreads_ = 0;
+  bool outOfMemory_ = false;
 };
 
-// MemAvailable of /proc/meminfo, bytes (NaN where unreadable).
+// Memory this process may still take, bytes: MemAvailable of /proc/meminfo, capped by the
+// cgroup's limit (NaN where neither is readable).
 double availableMemoryBytes() {
   std::ifstream in("/proc/meminfo");
   std::string key;
   double kb = 0;
   std::string unit;
+  double available = std::numeric_limits<double>::quiet_NaN();
   while (in >> key >> kb >> unit)
-    if (key == "MemAvailable:") return kb * 1024.0;
-  return std::numeric_limits<double>::quiet_NaN();
+    if (key == "MemAvailable:") {
+      available = kb * 1024.0;
+      break;
+    }
+  // A container's cgroup (v2) limit can be far below the host's free memory.
+  std::ifstream maxIn("/sys/fs/cgroup/memory.max"), curIn("/sys/fs/cgroup/memory.current");
+  double limit = 0, current = 0;
+  if (maxIn >> limit && curIn >> current && limit > current)  // "max" (no limit) fails to parse
+    available = std::isnan(available) ? limit - current : std::min(available, limit - current);
+  return available;
 }
 
 struct Timers {
@@ -202,7 +228,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       std::ostringstream os;
       os << "Newton: OutOfMemory: the Cholesky factor of the " << nf << "-DOF tangent would take "
          << need / 1e9 << " GB (CHOLMOD's symbolic analysis; " << solver.flops() / 1e12 << " TFlop per factorisation), above the "
-         << limit / 1e9 << " GB allowed (NewtonOptions::maxFactorBytes, default 3/4 of MemAvailable); nothing was factorised. "
+         << limit / 1e9 << " GB allowed ("
+         << (opt.maxFactorBytes > 0 ? "as set" : "3/4 of the available memory")
+         << "; NewtonOptions::maxFactorBytes, scene solver.max_factor_gb); nothing was factorised. "
          << "Use dynamic relaxation, or a coarser mesh";
       rep.message = os.str();
       rep.minJ = 1;
@@ -539,6 +567,10 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       u = uStart;
       mult = multStart;
       active = activeStart;
+      if (solver.outOfMemory()) {  // CHOLMOD could not allocate: smaller load steps would not help
+        status = SolveStatus::OutOfMemory;
+        break;
+      }
       dlam *= 0.5;
       if (dlam < opt.minLoadIncrement) {
         // Failing because trial states invert elements: the load drives an element to inversion.
@@ -571,7 +603,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
      << " load steps (reached load " << lam << "), last |du| " << lastDu << " mm, residual " << rep.residual
      << " uN, min J " << rep.minJ << ", " << solver.name();
   if (solver.shifts()) os << " (" << solver.shifts() << " shifted factorisations)";
-  const double factorBytes = solver.analyze(T.matrix());
+  const double factorBytes = solver.factorBytes();
   if (std::isfinite(factorBytes))
     os << ", factor " << factorBytes / 1e9 << " GB and " << solver.flops() / 1e12 << " TFlop (symbolic analysis)";
   if (solver.factorThreads() > 0) os << ", factorised on " << solver.factorThreads() << " thread(s)";

@@ -22,8 +22,9 @@ struct NewtonOptions {
   double contactPenalty = 1e3;          ///< penalty stiffness / (largest P-wave modulus × typical element size)
   double contactTolerance = 1e-6;       ///< mm: largest penetration accepted at convergence
   int maxContactUpdates = 30;           ///< augmented-Lagrangian multiplier updates per load step
-  /// Bytes the Cholesky factor may take (CHOLMOD's symbolic prediction, made before any
-  /// factorisation); above it the solve stops with OutOfMemory. 0 = ¾ of MemAvailable.
+  /// Bytes the Cholesky factor may take (CHOLMOD's symbolic prediction of its values, made
+  /// before any factorisation: a lower bound of the memory used); above it the solve stops
+  /// with OutOfMemory. 0 = ¾ of MemAvailable (capped by the cgroup limit).
   double maxFactorBytes = 0;
   /// OpenMP / BLAS threads of the Cholesky factorisation; 0 (automatic) = one thread when
   /// CHOLMOD predicts under 1e12 flops per factorisation, all threads above. On the 2-vCPU

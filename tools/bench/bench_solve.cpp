@@ -109,11 +109,13 @@ int main(int argc, char** argv) {
       const SolveReport rn = solveNewton(model, sceneBoundaryConditions(loads, model, mesh), un, no);
       const double tNewton = since(t);
       rusage ru{};
-      getrusage(RUSAGE_SELF, &ru);  // peak of the process so far: Newton's factor dominates it
+      getrusage(RUSAGE_SELF, &ru);  // peak of the process so far: Newton's factor dominates it (when it ran)
       // Only a converged Newton solution is a reference (an OutOfMemory one is u = 0).
       const double diff = rn.converged() ? (u - un).colwise().norm().maxCoeff() : NAN;
-      std::printf("%7s Newton: %s after %d iterations, %.1f s, peak RSS %.0f MB; max |u_DR - u_Newton| %.4f mm\n", "",
-                  toString(rn.status), rn.iterations, tNewton, ru.ru_maxrss / 1024.0, diff);
+      std::printf("%7s Newton: %s after %d iterations, %.1f s, peak RSS %.0f MB", "", toString(rn.status), rn.iterations,
+                  tNewton, ru.ru_maxrss / 1024.0);
+      if (rn.converged()) std::printf("; max |u_DR - u_Newton| %.4f mm", diff);
+      std::printf("\n");
       if (!rn.converged()) std::printf("%7s %s\n", "", rn.message.c_str());
       std::fprintf(stderr, "  Newton phases:");
       for (const auto& phase : rn.timings) std::fprintf(stderr, " %s %.3f s", phase.name.c_str(), phase.seconds);

@@ -76,8 +76,8 @@ class SparseSolver {
 
   // CHOLMOD's numeric factorisation under omp_set_num_threads(threads_) (OpenBLAS's OpenMP
   // build takes its thread count from it), restored afterwards.
-  void factorizeWithThreads(const Eigen::SparseMatrix<double>& K) {
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
+  void factorizeWithThreads(const Eigen::SparseMatrix<double>& K) {
     const int saved = omp_get_max_threads();
     usedThreads_ = threads_ > 0 ? threads_ : (flops_ < kThreadedFactorFlops ? 1 : saved);
     omp_set_num_threads(usedThreads_);
@@ -85,10 +85,8 @@ class SparseSolver {
     omp_set_num_threads(saved);
     // Eigen reports Success unless CHOLMOD found a non-positive pivot; out of memory shows only here.
     if (llt_->cholmod().status == CHOLMOD_OUT_OF_MEMORY) outOfMemory_ = true;
-#else
-    (void)K;
-#endif
   }
+#endif
 
   /// Cholesky of K. When K is not positive definite (away from a stable equilibrium),
   /// Cholesky of K + σ diag|K| with growing σ (a descent direction for the line search);
@@ -233,7 +231,6 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
          << "; NewtonOptions::maxFactorBytes, scene solver.max_factor_gb); nothing was factorised. "
          << "Use dynamic relaxation, or a coarser mesh";
       rep.message = os.str();
-      rep.minJ = 1;
       if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
       return rep;  // u = 0: finite
     }

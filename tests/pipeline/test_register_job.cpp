@@ -309,6 +309,26 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
 
 INSTANTIATE_TEST_SUITE_P(VoidNewtonQuadraticLinear, RegisterModels, ::testing::Values(0, 1, 2, 3));
 
+// Newton with the skull contact does not converge on the faceted outline: refused before any
+// work, naming both options, with nothing written.
+TEST(RegisterJob, NewtonWithTheSkullContactIsRefusedNamingTheOptions) {
+  const fs::path out = fs::temp_directory_path() / ("brainshift_register_newton_contact_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  RegistrationOptions o = coarse();
+  o.solver = RegistrationSolver::Newton;
+  o.skullContact = true;
+  try {
+    runRegistration(inputs(), o, out);
+    FAIL() << "Newton with the skull contact ran";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("--no-contact"), std::string::npos) << m;
+    EXPECT_NE(m.find("skull_contact"), std::string::npos) << m;
+    EXPECT_NE(m.find("--solver newton"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   const fs::path dir = fs::temp_directory_path() / ("brainshift_registration_scene_model_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -202,7 +202,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     return r / scale;
   };
   const auto tLoop = Clock::now();
-  double tLoadEnd = 0, tCheck = 0;
+  double tLoadEnd = 0, tCheck = 0, tCheckLoad = 0;  // tCheckLoad: the re-checks' share of tLoadEnd
   SolveStatus status = SolveStatus::MaxIterations;
   int n = 0, checkpointStep = 0;  // the checkpoint is the state at the start of step checkpointStep
   int steps = 0;                   // all steps taken, replays after back-offs included
@@ -319,7 +319,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       u = checkpoint;
       break;
     }
-    if (n == loadSteps) tLoadEnd = since(tLoop);
+    if (n == loadSteps) tLoadEnd = since(tLoop), tCheckLoad = tCheck;
     // Lowest-frequency estimate (after the ramp: prescribed DOFs then stand still).
     if (!ramping) {
       num += rnum;
@@ -397,9 +397,10 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
                    err, lmin, maxR);
   }
   const double tTotal = since(tLoop);
-  if (tLoadEnd == 0) tLoadEnd = tTotal;
-  rep.timings.push_back({"load", tLoadEnd});
-  rep.timings.push_back({"relax", std::max(0.0, tTotal - tLoadEnd - tCheck)});
+  if (tLoadEnd == 0) tLoadEnd = tTotal, tCheckLoad = tCheck;
+  // load and relax are the steps' time; the re-checks (in either phase) are counted apart
+  rep.timings.push_back({"load", tLoadEnd - tCheckLoad});
+  rep.timings.push_back({"relax", std::max(0.0, tTotal - tLoadEnd - (tCheck - tCheckLoad))});
   rep.timings.push_back({"recheck", tCheck});
   rep.status = status;
   rep.iterations = steps;

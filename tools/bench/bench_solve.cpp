@@ -4,6 +4,8 @@
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
 // [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
 // (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
+// [--repeat N] (N DR solves per size: solve_s is their median, with the min and max beside it,
+// as the shared host's speed drifts by ±25 % within minutes)
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
   double tolerance = 0.01;
   int eigenIterations = DynamicRelaxationOptions{}.maxEigenIterations;
   bool verbose = false;
+  int repeat = 1;
   std::vector<double> newtonSizes;  // sizes at which Newton also runs (the reference; slow)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -43,6 +46,7 @@ int main(int argc, char** argv) {
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
     else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
     else if (a == "--verbose") verbose = true;
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
     else if (a == "--newton" && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) newtonSizes.push_back(std::stod(s));
@@ -52,7 +56,7 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--repeat N]\n");
       return 2;
     }
   }
@@ -62,11 +66,11 @@ int main(int argc, char** argv) {
   writePhantomCase(ph, po, dir);
   Scene scene = readScene(dir / "craniotomy_scene.json");
   std::printf("craniotomy scene of the default phantom; bi-modular, averaged-pressure tets, DR tolerance %g mm\n\n", tolerance);
-  std::printf("%7s %8s %8s %8s %11s %8s %9s %8s %9s %7s\n", "size_mm", "nodes", "tets", "mesh_s", "ns/tet/pass",
-              "passes", "solve_s", "status", "max|u|mm", "min_J");
+  std::printf("%7s %8s %8s %8s %11s %8s %9s %8s %9s %7s%s\n", "size_mm", "nodes", "tets", "mesh_s", "ns/tet/pass",
+              "passes", "solve_s", "status", "max|u|mm", "min_J", repeat > 1 ? "  (solve_s: median; min, max)" : "");
   std::ofstream out(csv);
   out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J,"
-         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm\n";
+         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm,repeats,solve_min_s,solve_max_s\n";
   for (double s : sizes) {
     scene.mesh.meshing.sizeMm = s;
     auto t = Clock::now();
@@ -88,12 +92,20 @@ int main(int argc, char** argv) {
     o.tolerance = tolerance;
     o.maxEigenIterations = eigenIterations;
     o.verbose = verbose;
-    t = Clock::now();
-    const SolveReport r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
-    const double tSolve = since(t);
+    SolveReport r;
+    std::vector<double> times;
+    for (int k = 0; k < repeat; ++k) {  // the same deterministic solve each time
+      t = Clock::now();
+      r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
+      times.push_back(since(t));
+    }
+    std::sort(times.begin(), times.end());
+    const double tSolve = times[times.size() / 2];
     const double maxU = u.colwise().norm().maxCoeff();
-    std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f\n", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
+    std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
                 nsPerTet, r.iterations, tSolve, toString(r.status), maxU, r.minJ);
+    if (repeat > 1) std::printf("  (%.2f, %.2f over %d)", times.front(), times.back(), repeat);
+    std::printf("\n");
     std::fprintf(stderr, "  %s\n  phases:", r.message.c_str());
     for (const auto& phase : r.timings) std::fprintf(stderr, " %s %.3f s", phase.name.c_str(), phase.seconds);
     std::fprintf(stderr, "\n");
@@ -126,7 +138,7 @@ int main(int argc, char** argv) {
     } else {
       out << ",,,,,";
     }
-    out << '\n';
+    out << ',' << repeat << ',' << times.front() << ',' << times.back() << '\n';
   }
   std::printf("\nwrote %s\n", csv.c_str());
   return 0;

@@ -125,6 +125,16 @@ TEST(Scene, BadInputNamesTheKey) {
   j = goodScene();
   j["solver"]["factor_threads"] = -2;
   expectError(j, "solver.factor_threads: must be ≥ 0");
+  // keys of another solver type are named, not ignored
+  j = goodScene();
+  j["solver"]["factor_threads"] = 1;
+  expectError(j, "solver.factor_threads: applies to solver type 'newton' only, not 'dynamic-relaxation'");
+  j = goodScene();
+  j["solver"]["type"] = "newton";  // goodScene's tolerance_mm is dynamic relaxation's
+  expectError(j, "solver.tolerance_mm: applies to solver type 'dynamic-relaxation' only, not 'newton'");
+  j = goodScene();
+  j["solver"]["mass_scale"] = 10;
+  expectError(j, "solver.mass_scale: applies to solver type 'explicit' only");
   j = goodScene();
   j["materials"][0]["model"] = "jelly";
   expectError(j, "materials[0].model");

@@ -290,6 +290,15 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     v.type = o.string("type", v.type);
     if (v.type != "dynamic-relaxation" && v.type != "newton" && v.type != "explicit")
       o.fail("type", "unknown solver '" + v.type + "' (dynamic-relaxation, newton, explicit)");
+    // A key of another solver would be ignored: name it instead of letting it look effective.
+    const std::pair<const char*, const char*> scoped[] = {
+        {"tolerance_mm", "dynamic-relaxation"}, {"load_steps", "newton"},        {"max_factor_gb", "newton"},
+        {"factor_threads", "newton"},           {"duration_s", "explicit"},      {"damping_per_s", "explicit"},
+        {"ramp_shape", "explicit"},             {"ramp_s", "explicit"},          {"ramp_rate_mm_s", "explicit"},
+        {"mass_scale", "explicit"},             {"history_interval_s", "explicit"}};
+    for (const auto& [key, type] : scoped)
+      if (v.type != type && o.has(key))
+        o.fail(key, std::string("applies to solver type '") + type + "' only, not '" + v.type + "'");
     v.element = o.string("element", v.element);
     if (v.element != "averaged-pressure" && v.element != "linear" && v.element != "quadratic")
       o.fail("element", "unknown element '" + v.element + "' (averaged-pressure, linear, quadratic)");
@@ -323,15 +332,6 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (v.historyIntervalS < 0) o.fail("history_interval_s", "must be ≥ 0");
     v.threads = o.integer("threads", v.threads);
     if (v.threads < 0) o.fail("threads", "must be ≥ 0");
-    // A key of another solver would be ignored: name it instead of letting it look effective.
-    const std::pair<const char*, const char*> scoped[] = {
-        {"tolerance_mm", "dynamic-relaxation"}, {"load_steps", "newton"},        {"max_factor_gb", "newton"},
-        {"factor_threads", "newton"},           {"duration_s", "explicit"},      {"damping_per_s", "explicit"},
-        {"ramp_shape", "explicit"},             {"ramp_s", "explicit"},          {"ramp_rate_mm_s", "explicit"},
-        {"mass_scale", "explicit"},             {"history_interval_s", "explicit"}};
-    for (const auto& [key, type] : scoped)
-      if (v.type != type && o.has(key))
-        o.fail(key, std::string("applies to solver type '") + type + "' only, not '" + v.type + "'");
     o.done();
   }
   if (top.has("outputs")) {

@@ -120,10 +120,10 @@ TEST(Scene, BadInputNamesTheKey) {
   j["solver"]["type"] = "magic";
   expectError(j, "solver.type");
   j = goodScene();
-  j["solver"]["max_factor_gb"] = -1;
+  j["solver"] = {{"type", "newton"}, {"max_factor_gb", -1}};
   expectError(j, "solver.max_factor_gb: must be ≥ 0");
   j = goodScene();
-  j["solver"]["factor_threads"] = -2;
+  j["solver"] = {{"type", "newton"}, {"factor_threads", -2}};
   expectError(j, "solver.factor_threads: must be ≥ 0");
   // keys of another solver type are named, not ignored
   j = goodScene();
@@ -135,6 +135,9 @@ TEST(Scene, BadInputNamesTheKey) {
   j = goodScene();
   j["solver"]["mass_scale"] = 10;
   expectError(j, "solver.mass_scale: applies to solver type 'explicit' only");
+  j = goodScene();  // named for its solver type before its value is checked
+  j["solver"]["ramp_rate_mm_s"] = 5;
+  expectError(j, "solver.ramp_rate_mm_s: applies to solver type 'explicit' only");
   j = goodScene();
   j["materials"][0]["model"] = "jelly";
   expectError(j, "materials[0].model");

@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
       times.push_back(since(t));
     }
     std::sort(times.begin(), times.end());
-    const double tSolve = times[times.size() / 2];
+    const std::size_t mid = times.size() / 2;
+    const double tSolve = times.size() % 2 ? times[mid] : 0.5 * (times[mid - 1] + times[mid]);  // median
     const double maxU = u.colwise().norm().maxCoeff();
     std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
                 nsPerTet, r.iterations, tSolve, toString(r.status), maxU, r.minJ);

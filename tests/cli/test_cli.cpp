@@ -234,4 +234,9 @@ TEST(Cli, XmlDescribesRegisterForSlicerAndRegisterNeedsEvidence) {
   const CliRun missing = run("register --out " + (d / "out").string());
   EXPECT_EQ(missing.code, 2) << missing.out;
   EXPECT_NE(missing.out.find("--preop"), std::string::npos) << missing.out;
+  // DR's error bound given to Newton is named, not ignored
+  const CliRun newton = run("register --out " + (d / "out").string() + " --solver newton --tolerance-mm 0.01");
+  EXPECT_EQ(newton.code, 2) << newton.out;
+  EXPECT_NE(newton.out.find("--tolerance-mm"), std::string::npos) << newton.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
 }

@@ -365,6 +365,7 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   };
   expectError("\"element\": \"p2\"", "model.element");
   expectError("\"solver\": \"cg\"", "model.solver");
+  expectError("\"solver\": \"newton\", \"tolerance_mm\": 0.01", "model.tolerance_mm");  // DR's only
   expectError("\"evidence_smoothing_mm\": -1", "model.evidence_smoothing_mm");
   expectError("\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 900, \"nu\": 0.5}]", "materials[0]");
   expectError("\"parenchyma\": {\"model\": \"bimodular\", \"labels\": [1]}", "model.parenchyma");

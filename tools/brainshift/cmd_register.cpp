@@ -89,7 +89,7 @@ void addRegisterCommand(CLI::App& app) {
     std::vector<std::string> labelSizes;
     bool quiet = false, verbose = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
     double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
-    CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr;
+    CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr, *toleranceGiven = nullptr;
   };
   auto a = std::make_shared<Args>();
   auto* c = app.add_subcommand("register", "Brain-shift registration: mesh → loads from intraop evidence → solve → warp → report");
@@ -106,7 +106,7 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--intraop-landmarks", a->in.evidence.intraopLandmarks, "intraop landmarks (.mrk.json/.fcsv)")->check(CLI::ExistingFile);
   c->add_option("--node-displacements", a->in.evidence.nodeDisplacements, "`id ux uy uz` file for mesh nodes")->check(CLI::ExistingFile);
   c->add_option("--mesh-size-mm", a->o.meshSizeMm, "mesh cell size, mm")->check(CLI::PositiveNumber)->capture_default_str();
-  c->add_option("--tolerance-mm", a->o.toleranceMm, "DR displacement error bound, mm")->check(CLI::PositiveNumber)->capture_default_str();
+  a->toleranceGiven = c->add_option("--tolerance-mm", a->o.toleranceMm, "DR displacement error bound, mm")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--evidence-smoothing-mm", a->o.evidence.smoothingMm, "σ of the moving-least-squares smoothing of surface/labelmap displacements over the driven nodes, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_option("--interpolation", a->interpolation, "T1 resampling: linear | bspline")->check(CLI::IsMember({"linear", "bspline"}))->capture_default_str();
   c->add_flag("--no-contact", a->noContact, "no skull contact (undriven surface nodes free)");
@@ -135,6 +135,8 @@ void addRegisterCommand(CLI::App& app) {
       in = s.inputs;
       o = s.options;
     } else {
+      if (a->solver == "newton" && a->toleranceGiven->count())
+        throw CLI::ValidationError("--tolerance-mm", "is dynamic relaxation's error bound; Newton converges to round-off");
       if (in.preopImage.empty()) throw CLI::RequiredError("--preop");
       if (in.preopLabels.empty()) throw CLI::RequiredError("--labels");
       if (a->labelsAsEvidence) {

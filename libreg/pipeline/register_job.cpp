@@ -105,7 +105,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   if (in.preopImage.empty()) throw InputError("--preop: the preop image is required");
   if (in.preopLabels.empty()) throw InputError("--labels: the preop labelmap is required");
   // Three attempts at Newton against the faceted outline stalled or cycled (docs/benchmarks.md):
-  // refuse at once instead of load-stepping for an hour.
+  // refuse at once instead of load-stepping for many minutes without converging.
   if (opt.solver == RegistrationSolver::Newton && opt.skullContact)
     throw InputError("--solver newton (scene model.solver) needs --no-contact (scene model.skull_contact: false): "
                      "Newton does not converge with the skull contact on the faceted preop brain outline; use "

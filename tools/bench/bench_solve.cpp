@@ -4,7 +4,7 @@
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
 // [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
 // (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
-// [--repeat N] (N DR solves per size: solve_s is their median, with the min and max beside it,
+// [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
 // as the shared host's speed drifts by ±25 % within minutes)
 #include <sys/resource.h>
 
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   double tolerance = 0.01;
   int eigenIterations = DynamicRelaxationOptions{}.maxEigenIterations;
   bool verbose = false;
-  int repeat = 1;
+  int repeats = 1;
   std::vector<double> newtonSizes;  // sizes at which Newton also runs (the reference; slow)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
     else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
     else if (a == "--verbose") verbose = true;
-    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
+    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::stoi(argv[++i]));
     else if (a == "--newton" && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) newtonSizes.push_back(std::stod(s));
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--repeat N]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--repeats N]\n");
       return 2;
     }
   }
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   Scene scene = readScene(dir / "craniotomy_scene.json");
   std::printf("craniotomy scene of the default phantom; bi-modular, averaged-pressure tets, DR tolerance %g mm\n\n", tolerance);
   std::printf("%7s %8s %8s %8s %11s %8s %9s %8s %9s %7s%s\n", "size_mm", "nodes", "tets", "mesh_s", "ns/tet/pass",
-              "passes", "solve_s", "status", "max|u|mm", "min_J", repeat > 1 ? "  (solve_s: median; min, max)" : "");
+              "passes", "solve_s", "status", "max|u|mm", "min_J", repeats > 1 ? "  (solve_s: median; min, max)" : "");
   std::ofstream out(csv);
   out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J,"
          "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm,repeats,solve_min_s,solve_max_s\n";
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     o.verbose = verbose;
     SolveReport r;
     std::vector<double> times;
-    for (int k = 0; k < repeat; ++k) {  // the same deterministic solve each time
+    for (int k = 0; k < repeats; ++k) {  // the same deterministic solve each time
       t = Clock::now();
       r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
       times.push_back(since(t));
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     const double maxU = u.colwise().norm().maxCoeff();
     std::printf("%7.1f %8d %8d %8.2f %11.1f %8d %9.2f %8s %9.3f %7.3f", s, mesh.nodeCount(), mesh.tetCount(), tMesh,
                 nsPerTet, r.iterations, tSolve, toString(r.status), maxU, r.minJ);
-    if (repeat > 1) std::printf("  (%.2f, %.2f over %d)", times.front(), times.back(), repeat);
+    if (repeats > 1) std::printf("  (%.2f, %.2f over %d)", times.front(), times.back(), repeats);
     std::printf("\n");
     std::fprintf(stderr, "  %s\n  phases:", r.message.c_str());
     for (const auto& phase : r.timings) std::fprintf(stderr, " %s %.3f s", phase.name.c_str(), phase.seconds);
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
     } else {
       out << ",,,,,";
     }
-    out << ',' << repeat << ',' << times.front() << ',' << times.back() << '\n';
+    out << ',' << repeats << ',' << times.front() << ',' << times.back() << '\n';
   }
   std::printf("\nwrote %s\n", csv.c_str());
   return 0;

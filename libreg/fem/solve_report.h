@@ -13,7 +13,7 @@ enum class SolveStatus {
   MaxIterations,    ///< iteration budget exhausted before convergence
   Diverged,         ///< the iteration blew up (e.g. time step above the stable one)
   InvertedElement,  ///< an element reached J ≤ 0
-  OutOfMemory,      ///< Newton: the direct solver's factor would not fit in memory (refused before factorising)
+  OutOfMemory,      ///< Newton: the direct solver's factor would not fit (refused before factorising) or CHOLMOD ran out of memory
 };
 const char* toString(SolveStatus s);
 

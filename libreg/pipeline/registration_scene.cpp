@@ -99,7 +99,7 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     else if (solver == "newton") o.solver = RegistrationSolver::Newton;
     else m.fail("solver", "'dynamic-relaxation' or 'newton', not '" + solver + "'");
     if (o.solver == RegistrationSolver::Newton && m.has("tolerance_mm"))
-      m.fail("tolerance_mm", "is dynamic relaxation's error bound, not used by Newton (its residual tolerance is fixed at 1e-9 of the forces): drop it");
+      m.fail("tolerance_mm", "is dynamic relaxation's error bound, not used by Newton (which iterates to its own residual tolerance): drop it");
     if (m.has("materials")) {
       // Replaces the default per-label materials; unlisted labels get the parenchyma's.
       const auto& mats = m.value("materials");

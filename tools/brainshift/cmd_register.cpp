@@ -136,7 +136,7 @@ void addRegisterCommand(CLI::App& app) {
       o = s.options;
     } else {
       if (a->solver == "newton" && a->toleranceGiven->count())
-        throw CLI::ValidationError("--tolerance-mm", "is dynamic relaxation's error bound, not used by Newton (its residual tolerance is fixed at 1e-9 of the forces)");
+        throw CLI::ValidationError("--tolerance-mm", "is dynamic relaxation's error bound, not used by Newton (which iterates to its own residual tolerance)");
       if (in.preopImage.empty()) throw CLI::RequiredError("--preop");
       if (in.preopLabels.empty()) throw CLI::RequiredError("--labels");
       if (a->labelsAsEvidence) {

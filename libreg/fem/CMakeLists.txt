@@ -25,6 +25,7 @@ add_library(reg_fem STATIC
   internal_force.cpp
   newton_solver.cpp
   quadratic_tet_mesh.cpp
+  rest_stiffness_diagonal.cpp
   solve_report.cpp
   strain_energy.cpp
   surface_load.cpp

@@ -58,6 +58,21 @@ void nodalMasses(const ElementTable& t, int nodeCount, const Eigen::VectorXd& rh
       mass[t.nodes(a, e)] += me * (quad ? (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0) : 0.25);
   }
 }
+// Stiffness-scaled mass floor per node: s · max_c K_(i,c)(i,c) at rest, with s the 99th
+// percentile of mass_i / max_c K_ii over nodes with a free DOF (a few outliers — nodes the
+// element bounds made very heavy — do not scale every other node up); empty if unusable.
+Eigen::VectorXd stiffnessMassFloor(const FeModel& model, const DofConstraints& dofs, const Eigen::VectorXd& mass) {
+  const Eigen::Matrix3Xd D = model.restStiffnessDiagonal();
+  const Eigen::VectorXd k = D.colwise().maxCoeff().transpose();
+  std::vector<double> ratio;
+  for (Eigen::Index i = 0; i < k.size(); ++i)
+    if (!dofs.constrained.col(i).all() && k[i] > 0 && std::isfinite(k[i])) ratio.push_back(mass[i] / k[i]);
+  if (ratio.empty()) return {};
+  const auto q = ratio.begin() + static_cast<long>(0.99 * static_cast<double>(ratio.size() - 1));
+  std::nth_element(ratio.begin(), q, ratio.end());
+  return (*q * k).cwiseMax(0.0);
+}
+
 // Largest Rayleigh quotient vᵀKv / vᵀMv seen in `iterations` power iterations of M⁻¹K on
 // the free DOFs at u (f0 = f_int(u)); v is the start vector and returns the last iterate.
 // K v by one-sided differences in both directions (the larger quotient is kept).
@@ -119,7 +134,14 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   const ElementTable elements = elementTable(model);
   model.stiffnessBound(u, rho, boundCache);
   Eigen::VectorXd mass;
-  nodalMasses(elements, N, rho, mass);
+  nodalMasses(elements, N, rho, mass);  // element-bound masses (they also set the floor's scale)
+  const Eigen::VectorXd massFloor = opt.stiffnessMasses ? stiffnessMassFloor(model, dofs, mass) : Eigen::VectorXd();
+  const bool floored = massFloor.size() == mass.size();
+  if (floored) mass = mass.cwiseMax(massFloor);
+  auto updateMasses = [&] {  // from the element densities rho, then the floor
+    nodalMasses(elements, N, rho, mass);
+    if (floored) mass = mass.cwiseMax(massFloor);
+  };
   double lmax = 1.0;  // λmax(M⁻¹K) ≤ 1 by construction; estimated below
   // Initial lowest-frequency guess: quarter wave over the model's extent L with elements
   // of typical size h, λmin/λmax ≈ (π h / 4L)²; refined from the iterates.
@@ -215,7 +237,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     auto startOver = [&] {  // from u = 0 with masses from the rigorous bound there
       u.setZero();
       model.stiffnessBound(u, rho);
-      nodalMasses(elements, N, rho, mass);
+      updateMasses();
       invMass = mass.cwiseInverse();
       checkpoint = lastChecked = u;
       checkpointStep = 0;
@@ -373,7 +395,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
           changed = true;
         }
       if (changed) {
-        nodalMasses(elements, N, rho, mass);
+        updateMasses();
         invMass = mass.cwiseInverse();
       }
       // The true λmax moves with the deformation even where the bound still holds.
@@ -417,7 +439,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   std::ostringstream os;
   os << "dynamic relaxation: " << toString(status) << " after " << steps << " steps (" << loadSteps
      << " loading; lambda_max " << lmax << " of the bound, estimate " << lmaxEstimate << ", " << backoffs
-     << " back-offs), error bound " << err << " mm, residual " << rep.residual << " uN";
+     << " back-offs" << (floored ? ", stiffness-scaled masses" : "") << "), error bound " << err << " mm, residual " << rep.residual << " uN";
   if (std::isfinite(relResidual)) os << " (relative " << relResidual << ")";  // checked only once the bound held
   os << ", min J " << rep.minJ;
   if (rep.invertedElement >= 0)

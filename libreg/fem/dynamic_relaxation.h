@@ -35,6 +35,12 @@ struct DynamicRelaxationOptions {
   int maxEigenIterations = 20;  ///< power iterations estimating λmax(M⁻¹K) (0: use the rigorous element bound, 1)
   int recheckEigenIterations = 3;  ///< power iterations, continuing from the last, at each stable-step re-check
   double maxEigenSafety = 1.3;  ///< step from safety × the estimate (≤ the bound); on instability it backs off to the bound
+  /// Stiffness-scaled masses: m_i at least s·max_c K_(i,c)(i,c) at rest (Jacobi scaling;
+  /// FeModel::restStiffnessDiagonal), s = the 99th percentile of m_i / max_c K_ii over
+  /// nodes with a free DOF. The element-bound masses alone let a few small-mass nodes set
+  /// λmax (95 % of the top mode on 10 of the phantom's 12 049 nodes): 1 428 → 928 steps
+  /// at 4.7 mm, 2 249 → 1 384 at 3 mm (docs/benchmarks.md). false: element bounds only.
+  bool stiffnessMasses = true;
   bool verbose = false;       ///< progress on stderr
   /// Called every 50 steps with the estimated fraction done: the load ramp is the first
   /// 30 %, then log(bound₀/bound)/log(bound₀/tolerance) of the rest (for progress bars).
@@ -54,7 +60,9 @@ struct DynamicRelaxationOptions {
 /// bound of FeModel::stiffnessBound (smallest-altitude-like geometry × dilatational and
 /// deviatoric moduli) — every element then runs at the same, stable step — and are
 /// increased when a re-check at the current deformation finds an element that stiffened
-/// or shrank (Ogden α = −4.7 in compression). The element bound overestimates λmax (several
+/// or shrank (Ogden α = −4.7 in compression). With stiffnessMasses, a node's mass is the
+/// larger of that and s·max_c K_ii at rest: heavier masses only lower λmax(M⁻¹K), so the
+/// bound λmax ≤ 1 still holds. The element bound overestimates λmax (several
 /// times for averaged-pressure tets), so λmax is estimated by power iteration with Rayleigh
 /// quotients of K v = (f_int(u ± εv) − f_int(u))/(±ε) (both signs: bi-modular stiffness is
 /// one-sided), taken ×maxEigenSafety, re-estimated at every re-check (where the element bound is

@@ -81,6 +81,12 @@ class FeModel {
   /// parallel, allocation-free; f is overwritten. A non-positive J is reported, not thrown.
   ForceCheck internalForce(const Eigen::Matrix3Xd& u, Eigen::Matrix3Xd& f, ForceWorkspace& ws) const;
 
+  /// Diagonal of the tangent stiffness K = ∂f_int/∂u at u = 0, µN/mm (3×nodeCount; the
+  /// unconstrained K, constrained DOFs included), per element in closed form:
+  ///   K_(a,i)(a,i) = Σ_e V0 ∂N_a/∂X_J A_iJiL ∂N_a/∂X_L  (A = ∂P/∂F at F = I)
+  /// plus, with pressure averaging, Σ_s κ/(4V_s) (Σ_{e∋s} V0_e ∂N_a/∂X_i)² (A less κ I⊗I).
+  Eigen::Matrix3Xd restStiffnessDiagonal() const;
+
   /// Total strain energy Π(u), µJ (= Pa·mm³); internalForce() is its exact gradient.
   double strainEnergy(const Eigen::Matrix3Xd& u) const;
 

@@ -61,9 +61,10 @@ TEST(DynamicRelaxation, ZeroLoadGivesZeroDisplacement) {
 TEST(DynamicRelaxation, TimeStepAboveCriticalIsDiverged) {
   const UniaxialBlock b = uniaxialBlock(3, 10.0, 1.2);
   const FeModel model(b.mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.49), 1e-6}});
-  // The element bound is conservative (scale 1.5 may still be stable); far above it the
-  // iteration must blow up and be caught before anything non-finite is returned.
-  for (double scale : {3.0, 10.0, 100.0}) {
+  // The step scales the rigorous bound's step, which is conservative: with the stiffness-
+  // scaled masses λmax is estimated at 0.086 of the bound here, so scale 3 is still stable. Far above it the iteration must blow up and be caught before anything
+  // non-finite is returned.
+  for (double scale : {10.0, 30.0, 100.0}) {
     DynamicRelaxationOptions opt;
     opt.timeStepScale = scale;
     Eigen::Matrix3Xd u;

@@ -50,3 +50,36 @@ TEST(TangentStiffness, IsTheDerivativeOfTheInternalForce) {
       EXPECT_LT((Kv - fd).cwiseAbs().maxCoeff(), 1e-6 * fd.cwiseAbs().maxCoeff()) << formulationName(f);
     }
 }
+
+// The closed-form rest diagonal (the masses of dynamic relaxation) is the diagonal of the
+// assembled tangent at u = 0, for every formulation, across a material interface; free
+// DOFs only are assembled, constrained ones keep the unconstrained diagonal.
+TEST(TangentStiffness, RestDiagonalEqualsTheAssembledDiagonalAtRest) {
+  TetMesh mesh = jitteredBox(3);
+  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;
+  const std::vector<std::vector<RegionMaterial>> materialSets{
+      {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}, {2, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1e-6}},
+      {{1, Ogden::fromYoungPoisson(1200, -4.7, 0.45), 1e-6}, {2, LinearElastic::fromYoungPoisson(500, 0.3), 1e-6}}};
+  for (TetFormulation f : allFormulations())
+    for (const auto& regs : materialSets) {
+      const FeModel model(mesh, regs, {f, 0});
+      BoundaryConditions bc;
+      bc.fixedNodes.push_back(0);
+      const DofConstraints dofs = resolveBoundaryConditions(model, bc);
+      TangentStiffness T(model, dofs);
+      T.assemble(Eigen::Matrix3Xd::Zero(3, model.nodeCount()));
+      const Eigen::SparseMatrix<double>& L = T.matrix();
+      const Eigen::Matrix3Xd diag = model.restStiffnessDiagonal();
+      ASSERT_EQ(diag.cols(), model.nodeCount());
+      double worst = 0, largest = 0;
+      for (int i = 0; i < diag.size(); ++i) {
+        const int fi = T.freeIndex()[i];
+        if (fi < 0) continue;
+        largest = std::max(largest, std::abs(L.coeff(fi, fi)));
+        worst = std::max(worst, std::abs(diag.data()[i] - L.coeff(fi, fi)));
+      }
+      EXPECT_GT(largest, 0) << formulationName(f);
+      EXPECT_LT(worst, 1e-12 * largest) << formulationName(f);
+      EXPECT_GT(diag.minCoeff(), 0) << formulationName(f);
+    }
+}

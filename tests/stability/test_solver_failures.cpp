@@ -45,8 +45,10 @@ std::vector<std::pair<const char*, std::function<void(const FeModel&, const Boun
 }
 }  // namespace
 
-// timeStepScale = 3 on the hard models (ν = 0.4999; Ogden α = −4.7 at 40 % compression):
-// Diverged, u finite and bounded by the imposed displacement's order.
+// timeStepScale = 10 on the hard models (ν = 0.4999; Ogden α = −4.7 at 40 % compression):
+// Diverged, u finite and bounded by the imposed displacement's order. (The scale multiplies
+// the rigorous bound's step; with stiffness-scaled masses λmax is estimated at 0.08 of that
+// bound here, and ×3 is stable.)
 TEST(SupercriticalStep, DynamicRelaxationIsDivergedWithAFiniteState) {
   for (const auto& [name, mat, stretch] :
        std::vector<std::tuple<const char*, Material, double>>{{"nu 0.4999", NeoHookean::fromYoungPoisson(3000, 0.4999), 0.8},
@@ -54,10 +56,10 @@ TEST(SupercriticalStep, DynamicRelaxationIsDivergedWithAFiniteState) {
     const test::UniaxialBlock b = test::uniaxialBlock(3, 10.0, stretch);
     const FeModel model(b.mesh, {{1, mat, kRho}});
     DynamicRelaxationOptions o;
-    o.timeStepScale = 3;
+    o.timeStepScale = 10;
     Eigen::Matrix3Xd u;
     const SolveReport r = solveDynamicRelaxation(model, b.bc, u, o);
-    std::printf("%s, time step x3: %s after %d steps; min J %g, residual %g uN, error estimate %g mm\n", name,
+    std::printf("%s, time step x10: %s after %d steps; min J %g, residual %g uN, error estimate %g mm\n", name,
                 toString(r.status), r.iterations, r.minJ, r.residual, r.errorEstimate);
     EXPECT_EQ(r.status, SolveStatus::Diverged) << name << ": " << r.message;
     EXPECT_TRUE(u.allFinite()) << name;

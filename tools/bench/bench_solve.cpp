@@ -5,7 +5,8 @@
 // [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
 // (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
 // [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
-// as the shared host's speed drifts by ±25 % within minutes)
+// as the shared host's speed drifts by ±25 % within minutes) [--element-masses] (DR masses
+// from the element bounds only, without the stiffness-scaled floor: the before/after study)
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   std::vector<double> sizes{4, 3, 2};
   double tolerance = 0.01;
   int eigenIterations = DynamicRelaxationOptions{}.maxEigenIterations;
-  bool verbose = false;
+  bool verbose = false, elementMasses = false;
   int repeats = 1;
   std::vector<double> newtonSizes;  // sizes at which Newton also runs (the reference; slow)
   for (int i = 1; i < argc; ++i) {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
     else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
     else if (a == "--verbose") verbose = true;
+    else if (a == "--element-masses") elementMasses = true;
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::stoi(argv[++i]));
     else if (a == "--newton" && i + 1 < argc) {
       std::stringstream ss(argv[++i]);
@@ -56,7 +58,7 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--repeats N]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--repeats N] [--element-masses]\n");
       return 2;
     }
   }
@@ -65,7 +67,8 @@ int main(int argc, char** argv) {
   const PhantomCase ph = makePhantom(po);
   writePhantomCase(ph, po, dir);
   Scene scene = readScene(dir / "craniotomy_scene.json");
-  std::printf("craniotomy scene of the default phantom; bi-modular, averaged-pressure tets, DR tolerance %g mm\n\n", tolerance);
+  std::printf("craniotomy scene of the default phantom; bi-modular, averaged-pressure tets, DR tolerance %g mm, %s masses\n\n",
+              tolerance, elementMasses ? "element-bound" : "stiffness-scaled");
   std::printf("%7s %8s %8s %8s %11s %8s %9s %8s %9s %7s%s\n", "size_mm", "nodes", "tets", "mesh_s", "ns/tet/pass",
               "passes", "solve_s", "status", "max|u|mm", "min_J", repeats > 1 ? "  (solve_s: median; min, max)" : "");
   std::ofstream out(csv);
@@ -92,6 +95,7 @@ int main(int argc, char** argv) {
     o.tolerance = tolerance;
     o.maxEigenIterations = eigenIterations;
     o.verbose = verbose;
+    o.stiffnessMasses = !elementMasses;
     SolveReport r;
     std::vector<double> times;
     for (int k = 0; k < repeats; ++k) {  // the same deterministic solve each time

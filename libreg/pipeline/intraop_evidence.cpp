@@ -193,19 +193,33 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
   // A tet whose four nodes are all driven cannot adapt: where the evidence would squash it
   // (J = det F < minDrivenJ, e.g. a flat tet of surface nodes at the edge of the exposure,
   // projected by different amounts) its nodes are left to the model (contact) instead.
+  // A tet with three driven nodes is checked with its free node moved by their mean: a
+  // driven face sheared across it (the exposure's edge on fine meshes) inverts it on the
+  // way, whatever the free node does (the 2 mm default case did, element 297 877).
   int dropped = 0;
   for (bool again = true; again;) {
     again = false;
     for (int t = 0; t < mesh.tetCount(); ++t) {
+      Eigen::Vector3d d[4];
+      int count = 0, free = -1;
+      for (int a = 0; a < 4; ++a) {
+        const auto it = driven.find(mesh.tets(a, t));
+        if (it != driven.end()) d[a] = it->second, ++count;
+        else free = a;
+      }
+      if (count < 3) continue;
+      if (free >= 0) {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (int a = 0; a < 4; ++a)
+          if (a != free) mean += d[a] / 3.0;
+        d[free] = mean;
+      }
       Eigen::Matrix3d D0, D1;
-      bool all = true;
-      for (int a = 0; a < 4 && all; ++a) all = driven.count(mesh.tets(a, t)) > 0;
-      if (!all) continue;
       const int n0 = mesh.tets(0, t);
       for (int a = 1; a < 4; ++a) {
         const int n = mesh.tets(a, t);
         D0.col(a - 1) = mesh.X.col(n) - mesh.X.col(n0);
-        D1.col(a - 1) = D0.col(a - 1) + driven[n] - driven[n0];
+        D1.col(a - 1) = D0.col(a - 1) + d[a] - d[0];
       }
       if (D1.determinant() / D0.determinant() >= opt.minDrivenJ) continue;
       for (int a = 0; a < 4; ++a) dropped += static_cast<int>(driven.erase(mesh.tets(a, t)));
@@ -216,8 +230,8 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
     throw InputError("intraop evidence: every driven node would squash a tet of driven nodes below J = " +
                      mm(opt.minDrivenJ) + ": nothing consistent to drive");
   if (dropped > 0)
-    out.summary.push_back(std::to_string(dropped) + " nodes left undriven: the evidence would squash a tet of driven "
-                          "nodes below J = " + mm(opt.minDrivenJ));
+    out.summary.push_back(std::to_string(dropped) + " nodes left undriven: the evidence would squash a tet of three or four "
+                          "driven nodes below J = " + mm(opt.minDrivenJ));
 
   out.u.resize(3, static_cast<Eigen::Index>(driven.size()));
   for (const auto& [node, d] : driven) {

@@ -40,7 +40,7 @@ struct EvidenceOptions {
   double labelGapMm = 1.5;        ///< brainLabelmap: nodes farther than this from the intraop outline, and outside it, are driven, mm
   double labelSmoothingMm = 1.0;  ///< brainLabelmap: σ of the Gaussian smoothing before contouring the outline, mm
   double smoothingMm = 1.5;       ///< σ of the moving-least-squares smoothing of surface and labelmap displacements (movingLeastSquares), mm; 0: none
-  double minDrivenJ = 0.2;        ///< tets whose four nodes are all driven keep J ≥ this, else their nodes are left undriven
+  double minDrivenJ = 0.2;        ///< tets of four driven nodes, or three with the fourth moved by their mean, keep J ≥ this, else their driven nodes are left undriven
 };
 
 /// Prescribed displacements from the evidence, one per driven node.
@@ -75,7 +75,8 @@ struct EvidenceLoads {
 ///   the mesh) gets the landmark's displacement, overriding a surface value there.
 /// - node file: displacements as given (override both).
 /// Then every tet whose four nodes are all driven and which the evidence would squash below
-/// J = minDrivenJ (it cannot adapt) has its nodes' prescriptions dropped (contact takes over).
+/// J = minDrivenJ (it cannot adapt), or of three driven nodes that would with the fourth
+/// moved by their mean, has its driven nodes' prescriptions dropped (contact takes over).
 /// Throws InputError naming the file: a surface that drives no node (does not touch the
 /// brain), a landmark outside the mesh, unpaired landmark lists, two landmarks on one node.
 EvidenceLoads evidenceLoads(const IntraopEvidence& evidence, const TetMesh& mesh, const EvidenceOptions& options = {});

@@ -409,21 +409,30 @@ TEST(RegisterJob, IntraopBrainLabelmapDrivesTheNodesItsOutlineLeft) {
   const EvidenceLoads loads = evidenceLoads(ev, mesh);
   ASSERT_GT(loads.labelmapNodes, 3);
   // Flat tets of cap nodes, all projected onto the concave dent, would invert: left undriven.
+  // So are tets of three driven nodes that invert with the fourth moved by their mean.
   EXPECT_LE(static_cast<int>(loads.ids.size()), loads.labelmapNodes);
   ASSERT_GT(loads.ids.size(), 3u);
+  int checked = 0;
   for (int t = 0; t < mesh.tetCount(); ++t) {
     int drivenCorners = 0;
     for (int a = 0; a < 4; ++a)
       drivenCorners += std::count(loads.ids.begin(), loads.ids.end(), mesh.tets(a, t)) > 0;
-    if (drivenCorners < 4) continue;
+    if (drivenCorners < 3) continue;
+    auto driven = [&](int n) { return std::find(loads.ids.begin(), loads.ids.end(), n) != loads.ids.end(); };
+    auto drivenU = [&](int n) { return Eigen::Vector3d(loads.u.col(std::find(loads.ids.begin(), loads.ids.end(), n) - loads.ids.begin())); };
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 4; ++a)
+      if (driven(mesh.tets(a, t))) mean += drivenU(mesh.tets(a, t)) / drivenCorners;
+    auto u = [&](int n) { return driven(n) ? drivenU(n) : mean; };
     Eigen::Matrix3d D0, D1;
-    auto u = [&](int n) { return Eigen::Vector3d(loads.u.col(std::find(loads.ids.begin(), loads.ids.end(), n) - loads.ids.begin())); };
     for (int a = 1; a < 4; ++a) {
       D0.col(a - 1) = mesh.X.col(mesh.tets(a, t)) - mesh.X.col(mesh.tets(0, t));
       D1.col(a - 1) = D0.col(a - 1) + u(mesh.tets(a, t)) - u(mesh.tets(0, t));
     }
-    EXPECT_GE(D1.determinant() / D0.determinant(), 0.2) << "tet " << t;
+    EXPECT_GE(D1.determinant() / D0.determinant(), 0.2) << "tet " << t << " (" << drivenCorners << " driven corners)";
+    ++checked;
   }
+  EXPECT_GT(checked, 0);
   double maxShift = 0;
   for (std::size_t k = 0; k < loads.ids.size(); ++k) {
     const Eigen::Vector3d x = mesh.X.col(loads.ids[k]), d = loads.u.col(static_cast<Eigen::Index>(k));
@@ -441,4 +450,33 @@ TEST(RegisterJob, IntraopBrainLabelmapDrivesTheNodesItsOutlineLeft) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("same.nrrd"), std::string::npos) << e.what();
   }
+}
+
+// A driven face turned over across its tet (the three driven nodes rotated by 180° about
+// their centroid, so their mean displacement is zero and the free fourth node cannot
+// help): J = −1 with the fourth node moved by that mean, so the three are left undriven.
+// A driven node of another tet stays.
+TEST(RegisterJob, EvidenceThatTurnsADrivenFaceOverItsTetLeavesTheFaceUndriven) {
+  TetMesh mesh;
+  mesh.X.resize(3, 8);
+  mesh.X << 0, 1, 0, 0, 10, 11, 10, 10,  //
+      0, 0, 1, 0, 0, 0, 1, 0,            //
+      0, 0, 0, 1, 0, 0, 0, 1;
+  mesh.tets.resize(4, 2);
+  mesh.tets << 0, 4, 1, 5, 2, 6, 3, 7;
+  mesh.labels = Eigen::VectorXi::Constant(2, 1);
+  ASSERT_GT(tetVolume(mesh, 0), 0);
+  const fs::path file = fs::temp_directory_path() / "brainshift_turned_face_nodes.txt";
+  {
+    std::ofstream f(file);
+    f << "0 0 0.6666666667 0\n1 0 0.6666666667 0\n2 0 -1.3333333333 0\n5 0.1 0 0\n";
+  }
+  IntraopEvidence ev;
+  ev.nodeDisplacements = file;
+  const EvidenceLoads loads = evidenceLoads(ev, mesh);
+  EXPECT_EQ(loads.ids, std::vector<int>{5});
+  bool said = false;
+  for (const auto& line : loads.summary) said |= line.find("3 nodes left undriven") != std::string::npos;
+  EXPECT_TRUE(said);
+  fs::remove(file);
 }

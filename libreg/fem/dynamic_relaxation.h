@@ -29,7 +29,7 @@ struct DynamicRelaxationOptions {
   /// force scale (largest load or reaction): the bound reads the increments, which stall
   /// where mass scaling made nodes heavy (slivers), while their residual stays large
   double residualTolerance = 1e-3;
-  double timeStepScale = 1.0; ///< multiplies the stable step (values > 1 are unstable; for tests)
+  double timeStepScale = 1.0; ///< multiplies the step from λmax (for tests of the Diverged status; stable up to about 1/√(true λmax / bound) after back-offs)
   int recheckInterval = 200;  ///< steps between stable-step re-checks at the current deformation
   int estimateInterval = 10;  ///< steps per Rayleigh-quotient estimate of the lowest frequency
   int maxEigenIterations = 20;  ///< power iterations estimating λmax(M⁻¹K) (0: use the rigorous element bound, 1)

@@ -84,7 +84,8 @@ class FeModel {
   /// Diagonal of the tangent stiffness K = ∂f_int/∂u at u = 0, µN/mm (3×nodeCount; the
   /// unconstrained K, constrained DOFs included), per element in closed form:
   ///   K_(a,i)(a,i) = Σ_e V0 ∂N_a/∂X_J A_iJiL ∂N_a/∂X_L  (A = ∂P/∂F at F = I)
-  /// plus, with pressure averaging, Σ_s κ/(4V_s) (Σ_{e∋s} V0_e ∂N_a/∂X_i)² (A less κ I⊗I).
+  /// plus, with nodal pressure averaging, Σ_s κ/(4V_s) (Σ_{e∋s} V0_e ∂N_a/∂X_i)², and with
+  /// mean dilatation, κ V0 ḡ_(a,i)², ḡ = Σ_q w_q ∂N_a/∂X_i (A less κ I⊗I in both).
   Eigen::Matrix3Xd restStiffnessDiagonal() const;
 
   /// Total strain energy Π(u), µJ (= Pa·mm³); internalForce() is its exact gradient.

@@ -193,9 +193,10 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
   // A tet whose four nodes are all driven cannot adapt: where the evidence would squash it
   // (J = det F < minDrivenJ, e.g. a flat tet of surface nodes at the edge of the exposure,
   // projected by different amounts) its nodes are left to the model (contact) instead.
-  // A tet with three driven nodes is checked with its free node moved by their mean: a
-  // driven face sheared across it (the exposure's edge on fine meshes) inverts it on the
-  // way, whatever the free node does (the 2 mm default case did, element 297 877).
+  // A tet with three driven nodes is checked with its free node moved by their mean (a
+  // heuristic: the free node is assumed to follow the face). A driven face sheared across a
+  // thin tet (the exposure's edge on fine meshes) inverted it on the load ramp in the 2 mm
+  // default case (element 297 877), with either mass scaling.
   int dropped = 0;
   for (bool again = true; again;) {
     again = false;

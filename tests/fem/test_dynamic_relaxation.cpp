@@ -61,9 +61,10 @@ TEST(DynamicRelaxation, ZeroLoadGivesZeroDisplacement) {
 TEST(DynamicRelaxation, TimeStepAboveCriticalIsDiverged) {
   const UniaxialBlock b = uniaxialBlock(3, 10.0, 1.2);
   const FeModel model(b.mesh, {{1, NeoHookean::fromYoungPoisson(3000, 0.49), 1e-6}});
-  // The step scales the rigorous bound's step, which is conservative: with the stiffness-
-  // scaled masses λmax is estimated at 0.086 of the bound here, so scale 3 is still stable. Far above it the iteration must blow up and be caught before anything
-  // non-finite is returned.
+  // The step comes from λmax (1.3 × its estimate, raised by back-offs up to the rigorous
+  // bound). With the stiffness-scaled masses λmax is estimated at 0.086 of the bound here, so
+  // even at the bound scale 3 stays stable (1/√0.086 ≈ 3.4). Far above it the iteration must
+  // blow up and be caught before anything non-finite is returned.
   for (double scale : {10.0, 30.0, 100.0}) {
     DynamicRelaxationOptions opt;
     opt.timeStepScale = scale;
@@ -114,4 +115,38 @@ TEST(DynamicRelaxation, OgdenLargeCompressionConverges) {
     EXPECT_NEAR(P / ref, 1.0, 0.01) << "stretch " << l;
     EXPECT_GT(rep.minJ, 0.5);
   }
+}
+
+// The fictitious masses change the path, not the answer: with and without the stiffness-
+// scaled floor, DR reaches the same equilibrium within its tolerance, the floored run in
+// fewer steps (a jittered box, base fixed, a top patch pushed down 3 mm, ν = 0.49).
+TEST(DynamicRelaxation, StiffnessScaledMassesGiveTheSameAnswerInFewerSteps) {
+  const TetMesh mesh = jitteredBox(8, 2.0, 0.2);
+  const FeModel model(mesh, {{1, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1e-6}});
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    const Eigen::Vector3d x = mesh.X.col(n);
+    if (x.z() < 1e-9) bc.fixedNodes.push_back(n);
+    if (x.z() > 16 - 1e-9 && (x.head<2>() - Eigen::Vector2d(8, 8)).norm() < 5) {
+      PrescribedDisplacement p;
+      p.node = n;
+      p.u = Eigen::Vector3d(0, 0, -3.0);
+      bc.prescribed.push_back(p);
+    }
+  }
+  ASSERT_GT(bc.prescribed.size(), 3u);
+  SolveReport rep[2];
+  Eigen::Matrix3Xd u[2];
+  for (int k = 0; k < 2; ++k) {
+    DynamicRelaxationOptions opt;
+    opt.stiffnessMasses = k == 1;
+    rep[k] = solveDynamicRelaxation(model, bc, u[k], opt);
+    ASSERT_EQ(rep[k].status, SolveStatus::Converged) << rep[k].message;
+  }
+  std::printf("element-bound masses: %d steps; stiffness-scaled: %d steps; max |du| %.4g mm\n", rep[0].iterations,
+              rep[1].iterations, (u[0] - u[1]).cwiseAbs().maxCoeff());
+  EXPECT_LT((u[0] - u[1]).cwiseAbs().maxCoeff(), 2 * DynamicRelaxationOptions{}.tolerance);
+  EXPECT_LT(rep[1].iterations, rep[0].iterations);
+  EXPECT_NE(rep[1].message.find("stiffness-scaled masses"), std::string::npos);
+  EXPECT_EQ(rep[0].message.find("stiffness-scaled masses"), std::string::npos);
 }

@@ -52,8 +52,8 @@ TEST(TangentStiffness, IsTheDerivativeOfTheInternalForce) {
 }
 
 // The closed-form rest diagonal (the masses of dynamic relaxation) is the diagonal of the
-// assembled tangent at u = 0, for every formulation, across a material interface; free
-// DOFs only are assembled, constrained ones keep the unconstrained diagonal.
+// assembled tangent at u = 0, for every formulation, across a material interface (compared
+// on the free DOFs: the assembly has no others; one node is fixed so that K_ff exists).
 TEST(TangentStiffness, RestDiagonalEqualsTheAssembledDiagonalAtRest) {
   TetMesh mesh = jitteredBox(3);
   for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;

@@ -452,10 +452,10 @@ TEST(RegisterJob, IntraopBrainLabelmapDrivesTheNodesItsOutlineLeft) {
   }
 }
 
-// A driven face turned over across its tet (the three driven nodes rotated by 180° about
-// their centroid, so their mean displacement is zero and the free fourth node cannot
-// help): J = −1 with the fourth node moved by that mean, so the three are left undriven.
-// A driven node of another tet stays.
+// A driven face turned over (its three driven nodes rotated by 180° about the in-plane line
+// y = 1/3, so their mean displacement is zero): J = −1 with the fourth node moved by that
+// mean, and halfway along the ramp nodes 0 and 2 coincide (J = 0 wherever node 3 is). The
+// three are left undriven; a driven node of another tet stays.
 TEST(RegisterJob, EvidenceThatTurnsADrivenFaceOverItsTetLeavesTheFaceUndriven) {
   TetMesh mesh;
   mesh.X.resize(3, 8);

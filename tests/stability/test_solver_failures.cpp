@@ -46,9 +46,9 @@ std::vector<std::pair<const char*, std::function<void(const FeModel&, const Boun
 }  // namespace
 
 // timeStepScale = 10 on the hard models (ν = 0.4999; Ogden α = −4.7 at 40 % compression):
-// Diverged, u finite and bounded by the imposed displacement's order. (The scale multiplies
-// the rigorous bound's step; with stiffness-scaled masses λmax is estimated at 0.08 of that
-// bound here, and ×3 is stable.)
+// Diverged, u finite and bounded by the imposed displacement's order. (The step comes from
+// λmax, raised by back-offs up to the rigorous bound; with stiffness-scaled masses λmax is
+// estimated at ≤ 0.08 of that bound for both models, and ×3 stays stable.)
 TEST(SupercriticalStep, DynamicRelaxationIsDivergedWithAFiniteState) {
   for (const auto& [name, mat, stretch] :
        std::vector<std::tuple<const char*, Material, double>>{{"nu 0.4999", NeoHookean::fromYoungPoisson(3000, 0.4999), 0.8},

@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
               "passes", "solve_s", "status", "max|u|mm", "min_J", repeats > 1 ? "  (solve_s: median; min, max)" : "");
   std::ofstream out(csv);
   out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J,"
-         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm,repeats,solve_min_s,solve_max_s\n";
+         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm,repeats,solve_min_s,solve_max_s,"
+         "masses\n";
   for (double s : sizes) {
     scene.mesh.meshing.sizeMm = s;
     auto t = Clock::now();
@@ -143,7 +144,7 @@ int main(int argc, char** argv) {
     } else {
       out << ",,,,,";
     }
-    out << ',' << repeats << ',' << times.front() << ',' << times.back() << '\n';
+    out << ',' << repeats << ',' << times.front() << ',' << times.back() << ',' << (elementMasses ? "element-bound" : "stiffness-scaled") << '\n';
   }
   std::printf("\nwrote %s\n", csv.c_str());
   return 0;

@@ -8,15 +8,26 @@
 using namespace brainshift;
 using namespace brainshift::test;
 
+namespace {
+// A jittered box split at x = 3 into labels 1 and 2 (nodal averaging patches cross it).
+TetMesh twoRegionBox() {
+  TetMesh mesh = jitteredBox(3);
+  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;
+  return mesh;
+}
+// Every kernel material, paired across the interface.
+std::vector<std::vector<RegionMaterial>> twoRegionMaterials() {
+  return {{{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}, {2, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1e-6}},
+          {{1, Ogden::fromYoungPoisson(1200, -4.7, 0.45), 1e-6}, {2, LinearElastic::fromYoungPoisson(500, 0.3), 1e-6}}};
+}
+}  // namespace
+
 // K v equals the directional derivative of f_int (central differences) on the free DOFs,
 // for every formulation, with two regions (nodal averaging patches cross the interface),
 // and K is the lower triangle of a symmetric matrix.
 TEST(TangentStiffness, IsTheDerivativeOfTheInternalForce) {
-  TetMesh mesh = jitteredBox(3);
-  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;
-  const std::vector<std::vector<RegionMaterial>> materialSets{
-      {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}, {2, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1e-6}},
-      {{1, Ogden::fromYoungPoisson(1200, -4.7, 0.45), 1e-6}, {2, LinearElastic::fromYoungPoisson(500, 0.3), 1e-6}}};
+  const TetMesh mesh = twoRegionBox();
+  const std::vector<std::vector<RegionMaterial>> materialSets = twoRegionMaterials();
   std::mt19937 rng(3);
   std::normal_distribution<double> N01;
   for (TetFormulation f : allFormulations())
@@ -55,11 +66,8 @@ TEST(TangentStiffness, IsTheDerivativeOfTheInternalForce) {
 // assembled tangent at u = 0, for every formulation, across a material interface (compared
 // on the free DOFs: the assembly has no others; one node is fixed so that K_ff exists).
 TEST(TangentStiffness, RestDiagonalEqualsTheAssembledDiagonalAtRest) {
-  TetMesh mesh = jitteredBox(3);
-  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;
-  const std::vector<std::vector<RegionMaterial>> materialSets{
-      {{1, NeoHookean::fromYoungPoisson(3000, 0.45), 1e-6}, {2, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1e-6}},
-      {{1, Ogden::fromYoungPoisson(1200, -4.7, 0.45), 1e-6}, {2, LinearElastic::fromYoungPoisson(500, 0.3), 1e-6}}};
+  const TetMesh mesh = twoRegionBox();
+  const std::vector<std::vector<RegionMaterial>> materialSets = twoRegionMaterials();
   for (TetFormulation f : allFormulations())
     for (const auto& regs : materialSets) {
       const FeModel model(mesh, regs, {f, 0});

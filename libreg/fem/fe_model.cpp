@@ -164,10 +164,7 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
         for (int a = 0; a < 10; ++a)
           S += d->quad.dN[k][q].row(a).transpose() * d->quad.dN[k][q].row(a) / (a < 4 ? kQuadMassVertex : kQuadMassEdge);
       } else {
-        Eigen::Matrix<double, 4, 3> D;
-        for (int a = 0; a < 3; ++a)
-          for (int J = 0; J < 3; ++J) D(a + 1, J) = d->lin.B[3 * a + J][k];
-        D.row(0) = -D.bottomRows<3>().colwise().sum();
+        const Eigen::Matrix<double, 4, 3> D = linearGradients(d->lin, k);
         S = 4.0 * D.transpose() * D;
       }
       d->lmaxS[static_cast<std::size_t>(k) * nq + q] = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().maxCoeff();

@@ -30,6 +30,15 @@ struct LinearTetData {
   std::array<std::vector<int>, 4> slot;    ///< (node, region) slot per corner (nodal averaging)
 };
 
+/// Shape-function gradients of kernel slot k (row a = ∂N_a/∂X, ∂N_0 = −Σ_{a≥1} ∂N_a).
+inline Eigen::Matrix<double, 4, 3> linearGradients(const LinearTetData& g, int k) {
+  Eigen::Matrix<double, 4, 3> D;
+  for (int a = 0; a < 3; ++a)
+    for (int J = 0; J < 3; ++J) D(a + 1, J) = g.B[3 * a + J][k];
+  D.row(0) = -D.bottomRows<3>().colwise().sum();
+  return D;
+}
+
 /// Quadratic tets, kernel order.
 struct QuadraticTetData {
   std::vector<std::array<int, 10>> node;                        ///< node ids

@@ -58,16 +58,9 @@ Eigen::Matrix3Xd FeModel::restStiffnessDiagonal() const {
     }
     return diag;
   }
-  auto gradients = [&](int k) {
-    Eigen::Matrix<double, 4, 3> D;
-    for (int a = 0; a < 3; ++a)
-      for (int J = 0; J < 3; ++J) D(a + 1, J) = d.lin.B[3 * a + J][k];
-    D.row(0) = -D.bottomRows<3>().colwise().sum();
-    return D;
-  };
   for (int k = 0; k < M; ++k) {
     const int nodes[4] = {d.lin.node[0][k], d.lin.node[1][k], d.lin.node[2][k], d.lin.node[3][k]};
-    addElementDiagonal<4>(gradients(k), A[regionOf(k)], d.lin.V0[k], nodes, diag);
+    addElementDiagonal<4>(linearGradients(d.lin, k), A[regionOf(k)], d.lin.V0[k], nodes, diag);
   }
   if (d.formulation != TetFormulation::NodalAveragedPressure) return diag;
   // Slots: κ/(4V_s) (g_s)_(b,i)², g_s = Σ_{e∋s} V0_e ∇_u J_e with ∇_{u_b} J_e = ∂N_b/∂X at rest.
@@ -78,7 +71,7 @@ Eigen::Matrix3Xd FeModel::restStiffnessDiagonal() const {
     for (int j = d.slotStart[s]; j < d.slotStart[s + 1]; ++j) {
       const int k = d.slotElement[j];
       kappa = d.regions[regionOf(k)].kappa;
-      const Eigen::Matrix<double, 4, 3> D = gradients(k);
+      const Eigen::Matrix<double, 4, 3> D = linearGradients(d.lin, k);
       for (int a = 0; a < 4; ++a) {
         const int n = d.lin.node[a][k];
         auto it = g.begin();

@@ -157,10 +157,7 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, St
           continue;
         }
       }
-      Eigen::Matrix<double, 4, 3> D;
-      for (int a = 0; a < 3; ++a)
-        for (int J = 0; J < 3; ++J) D(a + 1, J) = d.lin.B[3 * a + J][k];
-      D.row(0) = -D.bottomRows<3>().colwise().sum();
+      const Eigen::Matrix<double, 4, 3> D = linearGradients(d.lin, k);
       bound = pointBound<4>(reg.material, reg.kappa, F, D, ml, d.lmaxS[k]);
       if (useCache) {
         std::copy(F.data(), F.data() + 9, Fc);

@@ -24,14 +24,6 @@ std::vector<std::vector<int>> slotPatches(const FeModelData& d) {
   }
   return patch;
 }
-
-Eigen::Matrix<double, 4, 3> linearGradients(const LinearTetData& g, int k) {
-  Eigen::Matrix<double, 4, 3> D;
-  for (int a = 0; a < 3; ++a)
-    for (int J = 0; J < 3; ++J) D(a + 1, J) = g.B[3 * a + J][k];
-  D.row(0) = -D.bottomRows<3>().colwise().sum();
-  return D;
-}
 }  // namespace
 
 TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& dofs) : model_(model) {

@@ -18,10 +18,7 @@ Eigen::Matrix3d pointF(const FeModelData& d, int e, int q, const Eigen::Matrix3X
     for (int a = 0; a < 10; ++a) F += u.col(d.quad.node[k][a]) * dN.row(a);
     return F;
   }
-  dN.resize(4, 3);
-  for (int a = 0; a < 3; ++a)
-    for (int J = 0; J < 3; ++J) dN(a + 1, J) = d.lin.B[3 * a + J][k];
-  dN.row(0) = -dN.bottomRows(3).colwise().sum();
+  dN = linearGradients(d.lin, k);
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
   kernel::deformationGradient(d.lin, k, u.data(), F.data());
   return F;

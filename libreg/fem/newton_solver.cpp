@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <chrono>
@@ -192,6 +193,23 @@ double availableMemoryBytes() {
 struct Timers {
   double assemble = 0, factorize = 0, solve = 0, force = 0;
 };
+
+// Eigen's CG preconditioner interface over a factorisation made elsewhere (of P, not of the
+// matrix CG iterates with).
+struct FactorPreconditioner {
+  const SparseSolver* factor = nullptr;
+  FactorPreconditioner() = default;
+  template <typename M>
+  explicit FactorPreconditioner(const M&) {}
+  template <typename M>
+  FactorPreconditioner& analyzePattern(const M&) { return *this; }
+  template <typename M>
+  FactorPreconditioner& factorize(const M&) { return *this; }
+  template <typename M>
+  FactorPreconditioner& compute(const M&) { return *this; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return factor->solve(b); }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+};
 }  // namespace
 
 SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
@@ -204,7 +222,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   TangentStiffness T(model, dofs);
   const std::vector<int>& freeOf = T.freeIndex();
   const int nf = T.freeCount();
-  SparseSolver solver(opt.factorThreads);
+  SparseSolver direct(opt.factorThreads), precond(opt.factorThreads);
   ForceWorkspace ws = model.makeWorkspace();
   Eigen::Matrix3Xd f(3, N), fp(3, N), fm(3, N);
   Timers tm;
@@ -217,15 +235,21 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   const double forceFloor = 1e-6 * modulus * hTypical * hTypical;
   // A factor that does not fit would end in the kernel's OOM killer (or swap for hours):
   // refuse before factorising, from CHOLMOD's symbolic prediction.
+  const double limit = opt.maxFactorBytes > 0 ? opt.maxFactorBytes : 0.75 * availableMemoryBytes();
+  const bool iterative = opt.linearSolver == NewtonLinearSolver::Iterative ||
+                         (opt.linearSolver == NewtonLinearSolver::Auto && model.formulation() == TetFormulation::NodalAveragedPressure);
+  std::unique_ptr<TangentStiffness> Tp;  // iterative: the preconditioner's one-ring tangent P
+  if (iterative) Tp = std::make_unique<TangentStiffness>(model, dofs, TangentStiffness::SlotCoupling::ElementLumped);
+  SparseSolver& solver = iterative ? precond : direct;  // the factorisation in use (of K, or of P)
   {
-    const double need = solver.analyze(T.matrix());
-    const double limit = opt.maxFactorBytes > 0 ? opt.maxFactorBytes : 0.75 * availableMemoryBytes();
+    const double need = iterative ? precond.analyze(Tp->matrix()) : direct.analyze(T.matrix());
     if (need > limit) {  // false when either is NaN (no prediction, or no /proc/meminfo)
       rep.status = SolveStatus::OutOfMemory;
       rep.timings.push_back({"setup", since(tStart)});
       std::ostringstream os;
-      os << "Newton: OutOfMemory: the Cholesky factor of the " << nf << "-DOF tangent would take "
-         << need / 1e9 << " GB (CHOLMOD's symbolic analysis; " << solver.flops() / 1e12 << " TFlop per factorisation), above the "
+      os << "Newton: OutOfMemory: the Cholesky factor of the " << nf << "-DOF "
+         << (iterative ? "one-ring preconditioner" : "tangent") << " would take " << need / 1e9
+         << " GB (CHOLMOD's symbolic analysis; " << solver.flops() / 1e12 << " TFlop per factorisation), above the "
          << limit / 1e9 << " GB allowed ("
          << (opt.maxFactorBytes > 0 ? "as set" : "3/4 of the available memory")
          << "; NewtonOptions::maxFactorBytes, scene solver.max_factor_gb); nothing was factorised. "
@@ -312,6 +336,13 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     return e;
   };
   double lam = 0, dlam = 1.0 / std::max(1, opt.initialLoadSteps);
+  Eigen::SparseMatrix<double> Kc, Pc;  // K and P with the contact blocks (lower triangles)
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, FactorPreconditioner> cg;
+  cg.preconditioner().factor = &precond;
+  cg.setMaxIterations(opt.maxCgIterations);
+  long cgIterations = 0;
+  int cgSolves = 0, cgUnconverged = 0, cgMost = 0;
+  bool precondCurrent = false;  // P factorised in this load step attempt (reusePreconditioner)
   auto factorAt = [&](const Eigen::Matrix3Xd& x) {
     auto t0 = Clock::now();
     T.assemble(x);
@@ -321,9 +352,11 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     // obstacle of radius R) by central differences of n, symmetrised and projected on the
     // tangent plane (∇²g n = 0). Without it Newton converges only linearly while a loaded
     // node slides over a curved surface. Lower triangle; the node's 3×3 block is in the pattern.
-    Eigen::SparseMatrix<double> Kc;
+    const bool refreshP = Tp && !(opt.reusePreconditioner && precondCurrent);
+    if (refreshP) Tp->assemble(x);
     if (nc > 0) {
       Kc = T.matrix();
+      if (refreshP) Pc = Tp->matrix();
       const double delta = 1e-2 * hTypical;  // mm: smooths the jumps of a faceted surface's normal
       for (int k = 0; k < nc; ++k) {
         if (!active[k]) continue;
@@ -341,7 +374,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) {
             const int fa = freeOf[3 * i + a], fb = freeOf[3 * i + b];
-            if (fa >= 0 && fb >= 0 && fa >= fb) Kc.coeffRef(fa, fb) += Kn(a, b);
+            if (fa < 0 || fb < 0 || fa < fb) continue;
+            Kc.coeffRef(fa, fb) += Kn(a, b);
+            if (refreshP) Pc.coeffRef(fa, fb) += Kn(a, b);
           }
       }
     }
@@ -349,14 +384,44 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     t0 = Clock::now();
     // Away from a stable equilibrium K can be indefinite: first cut the load step; accept
     // an indefinite factorisation only once the increment is already small.
-    const bool ok = solver.factorize(nc > 0 ? Kc : T.matrix(), dlam <= 1.0 / 32);
+    // The preconditioner is only ever Cholesky (possibly shifted): CG needs it SPD.
+    bool ok = true;
+    if (!Tp) ok = direct.factorize(nc > 0 ? Kc : T.matrix(), dlam <= 1.0 / 32);
+    else if (refreshP) ok = precondCurrent = precond.factorize(nc > 0 ? Pc : Tp->matrix(), false);
+    if (ok && Tp) cg.compute(nc > 0 ? Kc : T.matrix());  // keeps a reference: Kc lives outside
     tm.factorize += since(t0);
     if (!ok && opt.verbose) std::fprintf(stderr, "Newton: tangent not positive definite (load increment %.4g)\n", dlam);
     return ok;
   };
+  // CG's relative tolerance for one correction (Iterative; Eisenstat–Walker, choice 2 with
+  // γ = 0.1, α = 2, when adaptiveCgTolerance): η = 0.1 (|r_k|/|r_{k−1}|)², kept within
+  // [cgTolerance, 1e-2]; the first correction of an attempt (and the predictor) gets 1e-2.
+  // Newton then stays superlinear while its early corrections cost a few CG iterations.
+  double lastRNorm = -1;  // |r| of the previous correction of this attempt (−1: none)
+  auto forcing = [&](double rNorm) {
+    if (!opt.adaptiveCgTolerance) return opt.cgTolerance;
+    const double eta = lastRNorm > 0 ? 0.1 * std::pow(rNorm / lastRNorm, 2) : 1e-2;
+    lastRNorm = rNorm;
+    return std::clamp(eta, opt.cgTolerance, 1e-2);
+  };
   auto solveK = [&](const Eigen::VectorXd& b) {
     const auto t0 = Clock::now();
-    Eigen::VectorXd x = solver.solve(b);
+    Eigen::VectorXd x;
+    if (Tp) {
+      cg.setTolerance(forcing(b.norm()));
+      // From 0, every CG iterate is a descent direction (K and P SPD): an unconverged one is
+      // still a usable correction, and the line search judges it.
+      x = cg.solve(b);
+      ++cgSolves;
+      cgIterations += cg.iterations();
+      cgMost = std::max(cgMost, static_cast<int>(cg.iterations()));
+      if (cg.info() != Eigen::Success) ++cgUnconverged;
+      if (opt.verbose)
+        std::fprintf(stderr, "Newton: CG %ld iterations, relative residual %.2e\n", static_cast<long>(cg.iterations()),
+                     cg.error());
+    } else {
+      x = direct.solve(b);
+    }
     tm.solve += since(t0);
     return x;
   };
@@ -407,6 +472,8 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     const char* why = "tangent not positive definite or element inverted at the start";  // verbose: why an attempt failed
     inverted = -1;  // an element that inverted in a trial state of this attempt
     solver.preferCholesky();
+    precondCurrent = false;
+    lastRNorm = -1;
     double firstR = -1;  // residual at the first iteration of this attempt
     int cuts = 0;        // consecutive line-search cuts below s = 1/4
     int it = 0;
@@ -549,6 +616,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       iterations += it;
       it = 0;
       firstR = -1;
+      lastRNorm = -1;
       cuts = 0;
       lastDu = 1e300;
     }
@@ -604,6 +672,10 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   if (std::isfinite(factorBytes))
     os << ", factor " << factorBytes / 1e9 << " GB and " << solver.flops() / 1e12 << " TFlop (symbolic analysis)";
   if (solver.factorThreads() > 0) os << ", factorised on " << solver.factorThreads() << " thread(s)";
+  if (Tp)
+    os << "; conjugate gradients on K preconditioned by that factor of its one-ring approximation: " << cgIterations
+       << " iterations over " << cgSolves << " solves (at most " << cgMost << "), " << cgUnconverged
+       << " stopped at maxCgIterations";
   if (nc > 0)
     os << "; contact: " << activeNodes << " of " << nc << " nodes active, max penetration " << penetration << " mm after "
        << contactUpdates << " multiplier updates";

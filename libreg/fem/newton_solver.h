@@ -10,6 +10,15 @@
 
 namespace brainshift {
 
+/// How the Newton corrections K δu = r are solved.
+enum class NewtonLinearSolver {
+  Auto,       ///< Iterative for nodal-averaged pressure tets (two-ring K), Direct otherwise
+  Direct,     ///< Cholesky of K (CHOLMOD)
+  Iterative,  ///< conjugate gradients on K, preconditioned by the Cholesky of its one-ring
+              ///< approximation (TangentStiffness::SlotCoupling::ElementLumped; = K itself for
+              ///< formulations without nodal averaging)
+};
+
 struct NewtonOptions {
   int initialLoadSteps = 1;             ///< load increments to start with (adapted: halved on failure, grown on success)
   double minLoadIncrement = 1e-4;       ///< smallest load fraction per step before giving up
@@ -32,6 +41,15 @@ struct NewtonOptions {
   /// 17.0 s against 10.7 s; 4 mm, 0.36 TFlop: 101 s against 81 s): the threads spin between
   /// CHOLMOD's many small BLAS calls. At 3 mm (2.1 TFlop) it gained 15–35 %.
   int factorThreads = 0;
+  NewtonLinearSolver linearSolver = NewtonLinearSolver::Auto;  ///< see NewtonLinearSolver
+  double cgTolerance = 1e-10;   ///< Iterative: relative residual |r − K δu| / |r| at which CG stops (the tightest, with adaptiveCgTolerance)
+  /// Iterative: loosen CG's tolerance while Newton's residual is large (Eisenstat–Walker
+  /// forcing terms, between cgTolerance and 1e-2); false: cgTolerance for every correction.
+  bool adaptiveCgTolerance = true;
+  int maxCgIterations = 2000;   ///< Iterative: CG iterations per correction (then its iterate is used as it is)
+  /// Iterative: factor P once per load step, at its start, and precondition the step's
+  /// later corrections with it (false: at every iteration, as the direct solver does with K).
+  bool reusePreconditioner = true;
 };
 
 /// Solves for the static displacement u (mm, 3×nodeCount; output, starts from 0).
@@ -44,6 +62,12 @@ struct NewtonOptions {
 /// simplicial for small ones), falling back to Eigen's SimplicialLDLT when K is not positive
 /// definite. The returned u is always finite: the last converged load step on failure.
 /// A factor predicted larger than maxFactorBytes gives OutOfMemory before any work.
+///
+/// The nodal-averaged pressure's tangent couples two rings of nodes, and its Cholesky factor
+/// outgrows the memory at ~400 k DOFs (the 2 mm phantom: 26 GB). The iterative solver
+/// factors only the one-ring approximation P (each slot term g_s g_sᵀ cut to its element
+/// blocks; factor 3.6× smaller at 6 mm) and runs CG on K itself, preconditioned by P⁻¹: the
+/// answer is that of K, to cgTolerance, in about a hundred CG iterations per correction.
 ///
 /// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
 /// distance of contact node i outside the surface (normal n_i at the closest point) and

@@ -26,7 +26,8 @@ std::vector<std::vector<int>> slotPatches(const FeModelData& d) {
 }
 }  // namespace
 
-TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& dofs) : model_(model) {
+TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& dofs, SlotCoupling coupling)
+    : model_(model), coupling_(coupling) {
   const FeModelData& d = model.data();
   const int N = d.nodeCount();
   freeOf_.assign(static_cast<std::size_t>(3 * N), -1);
@@ -42,7 +43,7 @@ TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& d
     const Eigen::VectorXi n = model.elementNodes(e);
     couple(std::vector<int>(n.data(), n.data() + n.size()));
   }
-  if (d.formulation == TetFormulation::NodalAveragedPressure)
+  if (d.formulation == TetFormulation::NodalAveragedPressure && coupling == SlotCoupling::Exact)
     for (const auto& p : slotPatches(d)) couple(p);
   for (auto& a : adj) {
     std::sort(a.begin(), a.end());
@@ -120,9 +121,15 @@ void TangentStiffness::assemble(const Eigen::Matrix3Xd& u) {
         A += -reg.kappa * cf * cf.transpose() + reg.kappa * (Jbar - F.determinant()) * cofactorDerivative(F);
       }
       const int nodes[4] = {d.lin.node[0][k], d.lin.node[1][k], d.lin.node[2][k], d.lin.node[3][k]};
-      addElement<4>(nodes, elementStiffness<4>(linearGradients(d.lin, k), A, d.lin.V0[k]));
+      Eigen::Matrix<double, 12, 12> Ke = elementStiffness<4>(linearGradients(d.lin, k), A, d.lin.V0[k]);
+      if (averaged && reg.kappa > 0 && coupling_ == SlotCoupling::ElementLumped) {
+        double w = 0;  // Σ over the element's slots of κ/(4V_s)
+        for (int c = 0; c < 4; ++c) w += reg.kappa / (4.0 * d.slotVolume[d.lin.slot[c][k]]);
+        Ke += w * d.lin.V0[k] * d.lin.V0[k] * gradJ[k] * gradJ[k].transpose();
+      }
+      addElement<4>(nodes, Ke);
     }
-    if (averaged) {
+    if (averaged && coupling_ == SlotCoupling::Exact) {
       // Σ_s κ/(4V_s) g_s g_sᵀ with g_s = Σ_{e∋s} V0_e ∇J_e, accumulated sparsely per slot.
       std::vector<std::vector<std::pair<int, double>>> g(static_cast<std::size_t>(d.slotCount));
       std::vector<double> slotKappa(static_cast<std::size_t>(d.slotCount), 0.0);

@@ -20,7 +20,13 @@ namespace brainshift {
 /// (each the exact Hessian of FeModel::strainEnergy).
 class TangentStiffness {
  public:
-  TangentStiffness(const FeModel& model, const DofConstraints& dofs);
+  /// How the nodal-averaged pressure's slot term g_s g_sᵀ enters (other formulations: no effect).
+  enum class SlotCoupling {
+    Exact,          ///< the exact Hessian: couples each slot's whole patch (two rings of nodes)
+    ElementLumped,  ///< only its element-diagonal blocks, Σ_{e∋s} V0_e² ∇J_e ∇J_eᵀ: the
+                    ///< element pattern (one ring), an SPD approximation for preconditioning
+  };
+  TangentStiffness(const FeModel& model, const DofConstraints& dofs, SlotCoupling coupling = SlotCoupling::Exact);
 
   int freeCount() const { return nFree_; }
   /// Free-DOF index of global DOF 3·node + component, −1 if constrained.
@@ -36,6 +42,7 @@ class TangentStiffness {
   void addElement(const int* nodes, const Eigen::Matrix<double, 3 * K, 3 * K>& Ke);
 
   const FeModel& model_;
+  SlotCoupling coupling_;
   std::vector<int> freeOf_;
   int nFree_ = 0;
   Eigen::SparseMatrix<double> K_;

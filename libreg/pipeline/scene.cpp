@@ -293,7 +293,7 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     // A key of another solver would be ignored: name it instead of letting it look effective.
     const std::pair<const char*, const char*> scoped[] = {
         {"tolerance_mm", "dynamic-relaxation"}, {"load_steps", "newton"},        {"max_factor_gb", "newton"},
-        {"factor_threads", "newton"},           {"duration_s", "explicit"},      {"damping_per_s", "explicit"},
+        {"factor_threads", "newton"},           {"linear_solver", "newton"},     {"duration_s", "explicit"},      {"damping_per_s", "explicit"},
         {"ramp_shape", "explicit"},             {"ramp_s", "explicit"},          {"ramp_rate_mm_s", "explicit"},
         {"mass_scale", "explicit"},             {"history_interval_s", "explicit"}};
     for (const auto& [key, type] : scoped)
@@ -312,6 +312,9 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (!(v.maxFactorGb >= 0)) o.fail("max_factor_gb", "must be ≥ 0 (0: ¾ of the available memory)");
     v.factorThreads = o.integer("factor_threads", v.factorThreads);
     if (v.factorThreads < 0) o.fail("factor_threads", "must be ≥ 0 (0: automatic)");
+    v.linearSolver = o.string("linear_solver", v.linearSolver);
+    if (v.linearSolver != "auto" && v.linearSolver != "direct" && v.linearSolver != "iterative")
+      o.fail("linear_solver", "unknown linear solver '" + v.linearSolver + "' (auto, direct, iterative)");
     v.durationS = o.number("duration_s", v.durationS);
     if (v.durationS < 0) o.fail("duration_s", "must be ≥ 0");
     if (v.type == "explicit" && !(v.durationS > 0)) o.fail("duration_s", "explicit dynamics needs a duration > 0");

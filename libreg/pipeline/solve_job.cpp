@@ -168,6 +168,9 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
     o.maxFactorBytes = scene.solver.maxFactorGb * 1e9;
     o.factorThreads = scene.solver.factorThreads;
+    o.linearSolver = scene.solver.linearSolver == "direct"      ? NewtonLinearSolver::Direct
+                     : scene.solver.linearSolver == "iterative" ? NewtonLinearSolver::Iterative
+                                                                : NewtonLinearSolver::Auto;
     o.verbose = verbose;
     o.contact = {skull.get(), loads.contactNodes};
     rep.solve = solveNewton(model, bc, u, o);

@@ -131,6 +131,7 @@ TEST(NewtonSolver, FactorAboveTheMemoryLimitIsRefusedBeforeFactorising) {
     if (mesh.X(2, n) > 8 - 1e-9) bc.prescribed.push_back({n, Eigen::Vector3d(0, 0, -0.5), {false, false, true}});
   }
   NewtonOptions o;
+  o.linearSolver = NewtonLinearSolver::Direct;  // (Auto would go on to the iterative solver's factor)
   o.maxFactorBytes = 1e3;
   Eigen::Matrix3Xd u;
   const SolveReport rep = solveNewton(model, bc, u, o);
@@ -150,4 +151,66 @@ TEST(NewtonSolver, FactorAboveTheMemoryLimitIsRefusedBeforeFactorising) {
   o.maxFactorBytes = 1e10;
   const SolveReport ok = solveNewton(model, bc, u, o);
   EXPECT_EQ(ok.status, SolveStatus::Converged) << ok.message;
+}
+
+namespace {
+// The number after `key` in a solver message.
+double numberAfter(const std::string& message, const std::string& key) {
+  const std::size_t at = message.find(key);
+  return at == std::string::npos ? NAN : std::stod(message.substr(at + key.size()));
+}
+}  // namespace
+
+// The iterative linear solver (CG on K, preconditioned by the Cholesky of its one-ring
+// approximation P) gives Newton the direct solver's answer, across a material interface;
+// CG does real work (P ≠ K for averaged-pressure tets), P's factor is the smaller one, and
+// Auto picks CG for averaged-pressure tets, the direct solver for plain ones (P = K).
+TEST(NewtonSolver, IterativeLinearSolverGivesTheDirectAnswer) {
+#ifndef BRAINSHIFT_HAVE_CHOLMOD
+  GTEST_SKIP() << "the factor sizes are CHOLMOD's symbolic analysis";
+#endif
+  BoxMeshOptions o;
+  o.nx = o.ny = 6;
+  o.nz = 4;
+  o.size = Eigen::Vector3d(24, 24, 16);
+  o.jitter = 0.15;
+  TetMesh mesh = boxMesh(o);
+  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 12 ? 1 : 2;
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    const Eigen::Vector3d x = mesh.X.col(n);
+    if (x.z() < 1e-9) bc.fixedNodes.push_back(n);
+    if (x.z() > 16 - 1e-9 && std::abs(x.x() - 12) <= 4 + 1e-9 && std::abs(x.y() - 12) <= 4 + 1e-9)
+      bc.prescribed.push_back({n, Eigen::Vector3d(0, 0, -3.0), {false, false, true}});
+  }
+  bc.gravity = Eigen::Vector3d(0, 0, -9810);
+  const FeModel model(mesh, {{1, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1.04e-6},
+                             {2, Ogden::fromYoungPoisson(3000, -4.7, 0.49), 1.04e-6}});
+  NewtonOptions od, oi;
+  od.linearSolver = NewtonLinearSolver::Direct;
+  oi.linearSolver = NewtonLinearSolver::Iterative;
+  Eigen::Matrix3Xd ud, ui, ua;
+  const SolveReport rd = solveNewton(model, bc, ud, od);
+  const SolveReport ri = solveNewton(model, bc, ui, oi);
+  std::printf("direct: %s\niterative: %s\n", rd.message.c_str(), ri.message.c_str());
+  ASSERT_EQ(rd.status, SolveStatus::Converged) << rd.message;
+  ASSERT_EQ(ri.status, SolveStatus::Converged) << ri.message;
+  EXPECT_LT((ui - ud).colwise().norm().maxCoeff(), 1e-6);
+  EXPECT_GT(ud.colwise().norm().maxCoeff(), 2.9);
+  EXPECT_EQ(rd.message.find("conjugate gradients"), std::string::npos) << rd.message;
+  const double cgIterations = numberAfter(ri.message, "one-ring approximation: ");
+  const double cgSolves = numberAfter(ri.message, "iterations over ");
+  EXPECT_GT(cgIterations, 3 * cgSolves) << ri.message;
+  const double directBytes = 1e9 * numberAfter(rd.message, ", factor "), iterativeBytes = 1e9 * numberAfter(ri.message, ", factor ");
+  ASSERT_LT(iterativeBytes, directBytes);
+  NewtonOptions oa;  // Auto, with room for P's factor only
+  oa.maxFactorBytes = std::sqrt(iterativeBytes * directBytes);
+  const SolveReport ra = solveNewton(model, bc, ua, oa);
+  ASSERT_EQ(ra.status, SolveStatus::Converged) << ra.message;
+  EXPECT_NE(ra.message.find("conjugate gradients"), std::string::npos) << ra.message;
+  EXPECT_LT((ua - ud).colwise().norm().maxCoeff(), 1e-6);
+  const FeModel plain(mesh, model.regions(), {TetFormulation::Linear, 0});
+  const SolveReport rp = solveNewton(plain, bc, ua);
+  ASSERT_EQ(rp.status, SolveStatus::Converged) << rp.message;
+  EXPECT_EQ(rp.message.find("conjugate gradients"), std::string::npos) << rp.message;
 }

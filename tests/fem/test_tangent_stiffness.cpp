@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/SparseCholesky>
 #include <random>
 
 #include "fem/tangent_stiffness.h"
@@ -90,4 +91,62 @@ TEST(TangentStiffness, RestDiagonalEqualsTheAssembledDiagonalAtRest) {
       EXPECT_LT(worst, 1e-12 * largest) << formulationName(f);
       EXPECT_GT(diag.minCoeff(), 0) << formulationName(f);
     }
+}
+
+// The preconditioner's one-ring tangent (SlotCoupling::ElementLumped): the element pattern
+// (that of plain linear tets, smaller than the exact two-ring one); where every slot has a
+// single element (one tet) the exact tangent itself; equal to it for formulations without
+// nodal averaging; and positive definite near rest, so that its Cholesky exists.
+TEST(TangentStiffness, ElementLumpedSlotCouplingIsOneRingAndPositiveDefinite) {
+  const TetMesh mesh = twoRegionBox();
+  const std::vector<RegionMaterial> regs = twoRegionMaterials()[0];
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N01;
+  Eigen::Matrix3Xd u;
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.X(2, n) < 1e-9) bc.fixedNodes.push_back(n);
+  auto assembled = [&](const FeModel& model, TangentStiffness::SlotCoupling c) {
+    if (u.cols() != model.nodeCount()) {  // quadratic models add midside nodes
+      u.resize(3, model.nodeCount());
+      for (int i = 0; i < u.size(); ++i) u.data()[i] = 0.02 * N01(rng);
+    }
+    TangentStiffness T(model, resolveBoundaryConditions(model, bc), c);
+    T.assemble(u);
+    return Eigen::SparseMatrix<double>(T.matrix());
+  };
+  using C = TangentStiffness::SlotCoupling;
+  for (TetFormulation f : allFormulations()) {
+    const FeModel model(mesh, regs, {f, 0});
+    const Eigen::SparseMatrix<double> exact = assembled(model, C::Exact), lumped = assembled(model, C::ElementLumped);
+    if (f != TetFormulation::NodalAveragedPressure) {
+      EXPECT_EQ((exact - lumped).norm(), 0.0) << static_cast<int>(f);
+      continue;
+    }
+    const FeModel plain(mesh, regs, {TetFormulation::Linear, 0});
+    EXPECT_EQ(lumped.nonZeros(), assembled(plain, C::Exact).nonZeros());
+    EXPECT_LT(lumped.nonZeros(), exact.nonZeros());
+    EXPECT_GT((exact - lumped).norm(), 1e-3 * exact.norm());
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt(lumped);
+    EXPECT_EQ(llt.info(), Eigen::Success);
+  }
+  // One tet: each slot holds one element, so cutting its term to element blocks drops nothing.
+  TetMesh tet;
+  tet.X.resize(3, 4);
+  tet.X << 0, 2.1, 0.3, 0.2, 0, 0.1, 1.9, 0.4, 0, 0.2, 0.1, 2.2;
+  tet.tets.resize(4, 1);
+  tet.tets << 0, 1, 2, 3;
+  tet.labels = Eigen::VectorXi::Constant(1, 2);
+  const FeModel one(tet, regs, {TetFormulation::NodalAveragedPressure, 0});
+  Eigen::Matrix3Xd v(3, 4);
+  for (int i = 0; i < v.size(); ++i) v.data()[i] = 0.05 * N01(rng);
+  BoundaryConditions pin;  // one fixed node: the other nine DOFs are compared
+  pin.fixedNodes.push_back(0);
+  const DofConstraints dofs = resolveBoundaryConditions(one, pin);
+  TangentStiffness Te(one, dofs, C::Exact), Tl(one, dofs, C::ElementLumped);
+  Te.assemble(v);
+  Tl.assemble(v);
+  const Eigen::MatrixXd de = Eigen::MatrixXd(Te.matrix()), dl = Eigen::MatrixXd(Tl.matrix());
+  EXPECT_LE((de - dl).cwiseAbs().maxCoeff(), 1e-12 * de.cwiseAbs().maxCoeff());
+  EXPECT_GT(de.cwiseAbs().maxCoeff(), 0.0);
 }

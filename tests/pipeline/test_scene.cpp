@@ -125,6 +125,9 @@ TEST(Scene, BadInputNamesTheKey) {
   j = goodScene();
   j["solver"] = {{"type", "newton"}, {"factor_threads", -2}};
   expectError(j, "solver.factor_threads: must be ≥ 0");
+  j = goodScene();
+  j["solver"] = {{"type", "newton"}, {"linear_solver", "gmres"}};
+  expectError(j, "solver.linear_solver: unknown linear solver 'gmres'");
   // keys of another solver type are named, not ignored
   j = goodScene();
   j["solver"]["factor_threads"] = 1;

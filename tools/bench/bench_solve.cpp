@@ -4,7 +4,8 @@
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
 // [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
 // (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
-// [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
+// [--newton-linear auto|direct|iterative] (Newton's linear solver; auto: direct when its factor
+// fits) [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
 // as the shared host's speed drifts by ±25 % within minutes) [--element-masses] (DR masses
 // from the element bounds only, without the stiffness-scaled floor: the before/after study)
 #include <sys/resource.h>
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   bool verbose = false, elementMasses = false;
   int repeats = 1;
   std::vector<double> newtonSizes;  // sizes at which Newton also runs (the reference; slow)
+  NewtonLinearSolver newtonLinear = NewtonLinearSolver::Auto;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) csv = argv[++i];
@@ -53,12 +55,22 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) newtonSizes.push_back(std::stod(s));
     }
+    else if (a == "--newton-linear" && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (v == "auto") newtonLinear = NewtonLinearSolver::Auto;
+      else if (v == "direct") newtonLinear = NewtonLinearSolver::Direct;
+      else if (v == "iterative") newtonLinear = NewtonLinearSolver::Iterative;
+      else {
+        std::fprintf(stderr, "bench_solve: --newton-linear: '%s' is not auto, direct or iterative\n", v.c_str());
+        return 2;
+      }
+    }
     else if (a == "--sizes" && i + 1 < argc) {
       sizes.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--repeats N] [--element-masses]\n");
+      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--newton-linear auto|direct|iterative] [--repeats N] [--element-masses]\n");
       return 2;
     }
   }
@@ -73,7 +85,7 @@ int main(int argc, char** argv) {
               "passes", "solve_s", "status", "max|u|mm", "min_J", repeats > 1 ? "  (solve_s: median; min, max)" : "");
   std::ofstream out(csv);
   out << "size_mm,nodes,tets,mesh_s,ns_per_tet_pass,passes,solve_s,status,error_estimate_mm,max_u_mm,min_J,"
-         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm,repeats,solve_min_s,solve_max_s,"
+         "newton_s,newton_iterations,newton_status,newton_peak_rss_mb,dr_vs_newton_max_mm,newton_linear,repeats,solve_min_s,solve_max_s,"
          "masses\n";
   for (double s : sizes) {
     scene.mesh.meshing.sizeMm = s;
@@ -123,6 +135,7 @@ int main(int argc, char** argv) {
       Eigen::Matrix3Xd un;
       NewtonOptions no;
       no.verbose = verbose;
+      no.linearSolver = newtonLinear;
       t = Clock::now();
       const SolveReport rn = solveNewton(model, sceneBoundaryConditions(loads, model, mesh), un, no);
       const double tNewton = since(t);
@@ -134,15 +147,16 @@ int main(int argc, char** argv) {
                   tNewton, ru.ru_maxrss / 1024.0);
       if (rn.converged()) std::printf("; max |u_DR - u_Newton| %.4f mm", diff);
       std::printf("\n");
-      if (!rn.converged()) std::printf("%7s %s\n", "", rn.message.c_str());
+      std::printf("%7s %s\n", "", rn.message.c_str());
       std::fprintf(stderr, "  Newton phases:");
       for (const auto& phase : rn.timings) std::fprintf(stderr, " %s %.3f s", phase.name.c_str(), phase.seconds);
       std::fprintf(stderr, "\n");
       std::fflush(stdout);
       out << ',' << tNewton << ',' << rn.iterations << ',' << toString(rn.status) << ',' << ru.ru_maxrss / 1024.0 << ',';
       if (rn.converged()) out << diff;
+      out << ',' << (rn.message.find("conjugate gradients") != std::string::npos ? "iterative" : "direct");
     } else {
-      out << ",,,,,";
+      out << ",,,,,,";
     }
     out << ',' << repeats << ',' << times.front() << ',' << times.back() << ',' << (elementMasses ? "element-bound" : "stiffness-scaled") << '\n';
   }

@@ -46,7 +46,7 @@ struct NewtonOptions {
   /// Iterative: loosen CG's tolerance while Newton's residual is large (Eisenstat–Walker
   /// forcing terms, between cgTolerance and 1e-2); false: cgTolerance for every correction.
   bool adaptiveCgTolerance = true;
-  int maxCgIterations = 2000;   ///< Iterative: CG iterations per correction (then its iterate is used as it is)
+  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction, then its iterate is used as it is (the phantom needs 85–240; at 2 mm two failing ones ran to 2 000)
   /// Iterative: factor P once per load step, at its start, and precondition the step's
   /// later corrections with it (false: at every iteration, as the direct solver does with K).
   bool reusePreconditioner = true;

@@ -212,6 +212,14 @@ struct FactorPreconditioner {
 };
 }  // namespace
 
+bool parseNewtonLinearSolver(const std::string& name, NewtonLinearSolver& out) {
+  if (name == "auto") out = NewtonLinearSolver::Auto;
+  else if (name == "direct") out = NewtonLinearSolver::Direct;
+  else if (name == "iterative") out = NewtonLinearSolver::Iterative;
+  else return false;
+  return true;
+}
+
 SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                         const NewtonOptions& opt) {
   const auto tStart = Clock::now();
@@ -236,8 +244,16 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   // A factor that does not fit would end in the kernel's OOM killer (or swap for hours):
   // refuse before factorising, from CHOLMOD's symbolic prediction.
   const double limit = opt.maxFactorBytes > 0 ? opt.maxFactorBytes : 0.75 * availableMemoryBytes();
+  // Auto: CG only where P ≠ K, and only with CHOLMOD (without it P's factor would be
+  // SimplicialLDLᵀ, which accepts an indefinite P, and has no size prediction).
+#ifdef BRAINSHIFT_HAVE_CHOLMOD
+  constexpr bool haveCholmod = true;
+#else
+  constexpr bool haveCholmod = false;
+#endif
   const bool iterative = opt.linearSolver == NewtonLinearSolver::Iterative ||
-                         (opt.linearSolver == NewtonLinearSolver::Auto && model.formulation() == TetFormulation::NodalAveragedPressure);
+                         (opt.linearSolver == NewtonLinearSolver::Auto && haveCholmod &&
+                          model.formulation() == TetFormulation::NodalAveragedPressure);
   std::unique_ptr<TangentStiffness> Tp;  // iterative: the preconditioner's one-ring tangent P
   if (iterative) Tp = std::make_unique<TangentStiffness>(model, dofs, TangentStiffness::SlotCoupling::ElementLumped);
   SparseSolver& solver = iterative ? precond : direct;  // the factorisation in use (of K, or of P)
@@ -253,6 +269,10 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
          << limit / 1e9 << " GB allowed ("
          << (opt.maxFactorBytes > 0 ? "as set" : "3/4 of the available memory")
          << "; NewtonOptions::maxFactorBytes, scene solver.max_factor_gb); nothing was factorised. "
+         << (iterative || model.formulation() != TetFormulation::NodalAveragedPressure
+                 ? ""
+                 : "The iterative linear solver needs a smaller factor (NewtonLinearSolver::Iterative / Auto, scene "
+                   "solver.linear_solver). ")
          << "Use dynamic relaxation, or a coarser mesh";
       rep.message = os.str();
       if (opt.verbose) std::fprintf(stderr, "%s\n", rep.message.c_str());
@@ -339,9 +359,9 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   Eigen::SparseMatrix<double> Kc, Pc;  // K and P with the contact blocks (lower triangles)
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, FactorPreconditioner> cg;
   cg.preconditioner().factor = &precond;
-  cg.setMaxIterations(opt.maxCgIterations);
+  cg.setMaxIterations(std::max(1, opt.maxCgIterations));
   long cgIterations = 0;
-  int cgSolves = 0, cgUnconverged = 0, cgMost = 0;
+  int cgSolves = 0, cgUnconverged = 0, cgMost = 0, cgUphill = 0;
   bool precondCurrent = false;  // P factorised in this load step attempt (reusePreconditioner)
   auto factorAt = [&](const Eigen::Matrix3Xd& x) {
     auto t0 = Clock::now();
@@ -352,7 +372,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     // obstacle of radius R) by central differences of n, symmetrised and projected on the
     // tangent plane (∇²g n = 0). Without it Newton converges only linearly while a loaded
     // node slides over a curved surface. Lower triangle; the node's 3×3 block is in the pattern.
-    const bool refreshP = Tp && !(opt.reusePreconditioner && precondCurrent);
+    const bool refreshP = Tp && !(opt.reusePreconditioner && nc == 0 && precondCurrent);
     if (refreshP) Tp->assemble(x);
     if (nc > 0) {
       Kc = T.matrix();
@@ -390,13 +410,15 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     else if (refreshP) ok = precondCurrent = precond.factorize(nc > 0 ? Pc : Tp->matrix(), false);
     if (ok && Tp) cg.compute(nc > 0 ? Kc : T.matrix());  // keeps a reference: Kc lives outside
     tm.factorize += since(t0);
-    if (!ok && opt.verbose) std::fprintf(stderr, "Newton: tangent not positive definite (load increment %.4g)\n", dlam);
+    if (!ok && opt.verbose)
+      std::fprintf(stderr, "Newton: %s not positive definite (load increment %.4g)\n", Tp ? "preconditioner P" : "tangent", dlam);
     return ok;
   };
   // CG's relative tolerance for one correction (Iterative; Eisenstat–Walker, choice 2 with
   // γ = 0.1, α = 2, when adaptiveCgTolerance): η = 0.1 (|r_k|/|r_{k−1}|)², kept within
-  // [cgTolerance, 1e-2]; the first correction of an attempt (and the predictor) gets 1e-2.
-  // Newton then stays superlinear while its early corrections cost a few CG iterations.
+  // [cgTolerance, 1e-2]; the predictor and the first correction of an attempt get 1e-2.
+  // Early corrections then cost few CG iterations; Newton may take an iteration or two more
+  // (4 mm phantom: 10 against 8, with 507 against 1 140 CG iterations).
   double lastRNorm = -1;  // |r| of the previous correction of this attempt (−1: none)
   auto forcing = [&](double rNorm) {
     if (!opt.adaptiveCgTolerance) return opt.cgTolerance;
@@ -409,9 +431,14 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     Eigen::VectorXd x;
     if (Tp) {
       cg.setTolerance(forcing(b.norm()));
-      // From 0, every CG iterate is a descent direction (K and P SPD): an unconverged one is
-      // still a usable correction, and the line search judges it.
+      // An unconverged CG iterate is still used as the correction; the line search judges it.
       x = cg.solve(b);
+      // CG does not check pᵀKp > 0: on an indefinite K its iterate can point uphill. Then
+      // take the preconditioned residual P⁻¹b instead (a descent direction, P being SPD).
+      if (b.squaredNorm() > 0 && !(b.dot(x) > 0)) {
+        x = precond.solve(b);
+        ++cgUphill;
+      }
       ++cgSolves;
       cgIterations += cg.iterations();
       cgMost = std::max(cgMost, static_cast<int>(cg.iterations()));
@@ -454,6 +481,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     }
     activeNodes = static_cast<int>(std::count(active.begin(), active.end(), 1));
     if (!changed && penetration <= opt.contactTolerance) return true;
+    if (changed) precondCurrent = false;  // P's penalty blocks k n nᵀ follow the active set
     mult = p;
     ++contactUpdates;
     return false;
@@ -493,6 +521,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         rhs -= (residual(0.0, fm) - residual(0.0, fp)) / (2 * h);
       }
       const Eigen::VectorXd du = solveK(rhs);
+      lastRNorm = -1;  // the predictor's right-hand side is not a Newton residual
       // move constrained DOFs, then free DOFs; back off if the predictor inverts an element
       double s = 1.0;
       for (int k = 0; k <= opt.maxLineSearchHalvings; ++k, s *= 0.5) {
@@ -528,6 +557,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         u.col(i) = q.closest - X0.col(i);
         active[k] = 1;
         projected = true;
+        precondCurrent = false;  // P was factored without this node's penalty block
       }
       if (ok && projected) {
         chk = force(u, f);
@@ -675,7 +705,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   if (Tp)
     os << "; conjugate gradients on K preconditioned by that factor of its one-ring approximation: " << cgIterations
        << " iterations over " << cgSolves << " solves (at most " << cgMost << "), " << cgUnconverged
-       << " stopped at maxCgIterations";
+       << " stopped at maxCgIterations, " << cgUphill << " replaced by P⁻¹r (not a descent direction)";
   if (nc > 0)
     os << "; contact: " << activeNodes << " of " << nc << " nodes active, max penetration " << penetration << " mm after "
        << contactUpdates << " multiplier updates";

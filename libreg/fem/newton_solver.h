@@ -2,6 +2,7 @@
 // Newton–Raphson for the static equilibrium f_int(u) = f_ext: consistent tangent,
 // adaptive load stepping, line search, sparse direct solves (CHOLMOD when available).
 #include <Eigen/Core>
+#include <string>
 
 #include "fem/boundary_conditions.h"
 #include "fem/contact.h"
@@ -18,6 +19,9 @@ enum class NewtonLinearSolver {
               ///< approximation (TangentStiffness::SlotCoupling::ElementLumped; = K itself for
               ///< formulations without nodal averaging)
 };
+/// Parses "auto", "direct" or "iterative" (the scene's and the benchmarks' spelling);
+/// false for any other name.
+bool parseNewtonLinearSolver(const std::string& name, NewtonLinearSolver& out);
 
 struct NewtonOptions {
   int initialLoadSteps = 1;             ///< load increments to start with (adapted: halved on failure, grown on success)
@@ -46,9 +50,12 @@ struct NewtonOptions {
   /// Iterative: loosen CG's tolerance while Newton's residual is large (Eisenstat–Walker
   /// forcing terms, between cgTolerance and 1e-2); false: cgTolerance for every correction.
   bool adaptiveCgTolerance = true;
-  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction, then its iterate is used as it is (the phantom needs 85–240; at 2 mm two failing ones ran to 2 000)
+  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction (≥ 1), then its iterate is used as it is (craniotomy phantom 6–3 mm: at most 110–280)
   /// Iterative: factor P once per load step, at its start, and precondition the step's
   /// later corrections with it (false: at every iteration, as the direct solver does with K).
+  /// With contact P is refactored at every iteration anyway: its penalty blocks k n nᵀ,
+  /// ~1000× an element's stiffness, follow the nodes' normals (rigid blade test: 3 717
+  /// against 12 310 CG iterations).
   bool reusePreconditioner = true;
 };
 
@@ -67,7 +74,10 @@ struct NewtonOptions {
 /// outgrows the memory at ~400 k DOFs (the 2 mm phantom: 26 GB). The iterative solver
 /// factors only the one-ring approximation P (each slot term g_s g_sᵀ cut to its element
 /// blocks; factor 3.6× smaller at 6 mm) and runs CG on K itself, preconditioned by P⁻¹: the
-/// answer is that of K, to cgTolerance, in about a hundred CG iterations per correction.
+/// answer is that of K, to cgTolerance (46–69 CG iterations per correction on average on the
+/// craniotomy phantom at 6–3 mm, docs/benchmarks.md). A CG result that is not a descent
+/// direction (K indefinite) is replaced by P⁻¹r. Unlike the direct path there is no LDLᵀ
+/// fallback: a P that is not positive definite even shifted cuts the load step.
 ///
 /// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
 /// distance of contact node i outside the surface (normal n_i at the closest point) and

@@ -24,7 +24,8 @@ class TangentStiffness {
   enum class SlotCoupling {
     Exact,          ///< the exact Hessian: couples each slot's whole patch (two rings of nodes)
     ElementLumped,  ///< only its element-diagonal blocks, Σ_{e∋s} V0_e² ∇J_e ∇J_eᵀ: the
-                    ///< element pattern (one ring), an SPD approximation for preconditioning
+                    ///< element pattern (one ring), for preconditioning (positive definite
+                    ///< near rest with the body held; the solver shifts it where it is not)
   };
   TangentStiffness(const FeModel& model, const DofConstraints& dofs, SlotCoupling coupling = SlotCoupling::Exact);
 

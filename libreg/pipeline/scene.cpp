@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "fem/newton_solver.h"
 #include "materials/parameter_check.h"
 #include "pipeline/json_reader.h"
 #include "pipeline/scene_parts.h"
@@ -313,7 +314,7 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     v.factorThreads = o.integer("factor_threads", v.factorThreads);
     if (v.factorThreads < 0) o.fail("factor_threads", "must be ≥ 0 (0: automatic)");
     v.linearSolver = o.string("linear_solver", v.linearSolver);
-    if (v.linearSolver != "auto" && v.linearSolver != "direct" && v.linearSolver != "iterative")
+    if (NewtonLinearSolver parsed; !parseNewtonLinearSolver(v.linearSolver, parsed))
       o.fail("linear_solver", "unknown linear solver '" + v.linearSolver + "' (auto, direct, iterative)");
     v.durationS = o.number("duration_s", v.durationS);
     if (v.durationS < 0) o.fail("duration_s", "must be ≥ 0");

@@ -63,7 +63,7 @@ struct SceneSolver {
   int loadSteps = 0;                        ///< Newton: initial load steps (0 = adaptive default)
   double maxFactorGb = 0;                   ///< Newton: largest predicted Cholesky factor, GB (0 = ¾ of MemAvailable)
   int factorThreads = 0;                    ///< Newton: threads of the Cholesky factorisation (0 = automatic)
-  std::string linearSolver = "auto";        ///< Newton: "auto" (direct when its factor fits, else iterative), "direct", "iterative"
+  std::string linearSolver = "auto";        ///< Newton: "auto" (iterative for averaged-pressure tets, else direct), "direct", "iterative"
   double durationS = 0;                     ///< explicit dynamics: simulated time, s
   double dampingPerS = 0;                   ///< explicit dynamics: mass-proportional damping, 1/s
   std::string rampShape = "smooth";         ///< explicit dynamics: time history of loads and displacements: "smooth" | "linear" | "step"

@@ -168,9 +168,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
     o.maxFactorBytes = scene.solver.maxFactorGb * 1e9;
     o.factorThreads = scene.solver.factorThreads;
-    o.linearSolver = scene.solver.linearSolver == "direct"      ? NewtonLinearSolver::Direct
-                     : scene.solver.linearSolver == "iterative" ? NewtonLinearSolver::Iterative
-                                                                : NewtonLinearSolver::Auto;
+    parseNewtonLinearSolver(scene.solver.linearSolver, o.linearSolver);  // validated by readScene
     o.verbose = verbose;
     o.contact = {skull.get(), loads.contactNodes};
     rep.solve = solveNewton(model, bc, u, o);

@@ -201,6 +201,9 @@ TEST(NewtonSolver, IterativeLinearSolverGivesTheDirectAnswer) {
   const double cgIterations = numberAfter(ri.message, "one-ring approximation: ");
   const double cgSolves = numberAfter(ri.message, "iterations over ");
   EXPECT_GT(cgIterations, 3 * cgSolves) << ri.message;
+  // Eisenstat–Walker costs at most an iteration or two; no correction ran into the cap.
+  EXPECT_LE(ri.iterations, rd.iterations + 2);
+  EXPECT_NE(ri.message.find(" 0 stopped at maxCgIterations"), std::string::npos) << ri.message;
   const double directBytes = 1e9 * numberAfter(rd.message, ", factor "), iterativeBytes = 1e9 * numberAfter(ri.message, ", factor ");
   ASSERT_LT(iterativeBytes, directBytes);
   NewtonOptions oa;  // Auto, with room for P's factor only

@@ -128,6 +128,11 @@ TEST(Scene, BadInputNamesTheKey) {
   j = goodScene();
   j["solver"] = {{"type", "newton"}, {"linear_solver", "gmres"}};
   expectError(j, "solver.linear_solver: unknown linear solver 'gmres'");
+  for (const char* name : {"auto", "direct", "iterative"}) {
+    j = goodScene();
+    j["solver"] = {{"type", "newton"}, {"linear_solver", name}};
+    EXPECT_EQ(parse(j).solver.linearSolver, name);
+  }
   // keys of another solver type are named, not ignored
   j = goodScene();
   j["solver"]["factor_threads"] = 1;

@@ -4,8 +4,8 @@
 // time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
 // [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
 // (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
-// [--newton-linear auto|direct|iterative] (Newton's linear solver; auto: direct when its factor
-// fits) [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
+// [--newton-linear auto|direct|iterative] (Newton's linear solver; auto: iterative for
+// the averaged-pressure tets benchmarked here) [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
 // as the shared host's speed drifts by ±25 % within minutes) [--element-masses] (DR masses
 // from the element bounds only, without the stiffness-scaled floor: the before/after study)
 #include <sys/resource.h>
@@ -57,10 +57,7 @@ int main(int argc, char** argv) {
     }
     else if (a == "--newton-linear" && i + 1 < argc) {
       const std::string v = argv[++i];
-      if (v == "auto") newtonLinear = NewtonLinearSolver::Auto;
-      else if (v == "direct") newtonLinear = NewtonLinearSolver::Direct;
-      else if (v == "iterative") newtonLinear = NewtonLinearSolver::Iterative;
-      else {
+      if (!parseNewtonLinearSolver(v, newtonLinear)) {
         std::fprintf(stderr, "bench_solve: --newton-linear: '%s' is not auto, direct or iterative\n", v.c_str());
         return 2;
       }

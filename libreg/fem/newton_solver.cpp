@@ -417,8 +417,8 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   // CG's relative tolerance for one correction (Iterative; Eisenstat–Walker, choice 2 with
   // γ = 0.1, α = 2, when adaptiveCgTolerance): η = 0.1 (|r_k|/|r_{k−1}|)², kept within
   // [cgTolerance, 1e-2]; the predictor and the first correction of an attempt get 1e-2.
-  // Early corrections then cost few CG iterations; Newton may take an iteration or two more
-  // (4 mm phantom: 10 against 8, with 507 against 1 140 CG iterations).
+  // Early corrections then cost few CG iterations (4 mm phantom: 367 against 1 140 CG
+  // iterations at a fixed 1e-10, both in 8 Newton iterations).
   double lastRNorm = -1;  // |r| of the previous correction of this attempt (−1: none)
   auto forcing = [&](double rNorm) {
     if (!opt.adaptiveCgTolerance) return opt.cgTolerance;

@@ -50,7 +50,7 @@ struct NewtonOptions {
   /// Iterative: loosen CG's tolerance while Newton's residual is large (Eisenstat–Walker
   /// forcing terms, between cgTolerance and 1e-2); false: cgTolerance for every correction.
   bool adaptiveCgTolerance = true;
-  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction (≥ 1), then its iterate is used as it is (craniotomy phantom 6–3 mm: at most 110–280)
+  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction (≥ 1), then its iterate is used as it is (craniotomy phantom 6–3 mm: at most 107–148)
   /// Iterative: factor P once per load step, at its start, and precondition the step's
   /// later corrections with it (false: at every iteration, as the direct solver does with K).
   /// With contact P is refactored at every iteration anyway: its penalty blocks k n nᵀ,
@@ -74,7 +74,7 @@ struct NewtonOptions {
 /// outgrows the memory at ~400 k DOFs (the 2 mm phantom: 26 GB). The iterative solver
 /// factors only the one-ring approximation P (each slot term g_s g_sᵀ cut to its element
 /// blocks; factor 3.6× smaller at 6 mm) and runs CG on K itself, preconditioned by P⁻¹: the
-/// answer is that of K, to cgTolerance (46–69 CG iterations per correction on average on the
+/// answer is that of K, to cgTolerance (41–52 CG iterations per correction on average on the
 /// craniotomy phantom at 6–3 mm, docs/benchmarks.md). A CG result that is not a descent
 /// direction (K indefinite) is replaced by P⁻¹r. Unlike the direct path there is no LDLᵀ
 /// fallback: a P that is not positive definite even shifted cuts the load step.

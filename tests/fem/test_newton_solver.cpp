@@ -67,15 +67,18 @@ TEST(NewtonSolver, ZeroLoadGivesZeroDisplacement) {
   EXPECT_LT(u.cwiseAbs().maxCoeff(), 1e-12);
 }
 
-// An indentation problem with both solvers: DR's actual error (against Newton, converged
-// to 1e-8 mm) stays within its requested tolerance.
-TEST(NewtonSolver, AgreesWithDynamicRelaxationWithinItsTolerance) {
+namespace {
+// A 24 × 24 × 16 mm jittered box, base fixed, an 8 × 8 mm patch of its top pushed 3 mm
+// down, under gravity.
+TetMesh indentedBoxMesh() {
   BoxMeshOptions o;
   o.nx = o.ny = 6;
   o.nz = 4;
   o.size = Eigen::Vector3d(24, 24, 16);
   o.jitter = 0.15;
-  const TetMesh mesh = boxMesh(o);
+  return boxMesh(o);
+}
+BoundaryConditions indentedBoxLoads(const TetMesh& mesh) {
   BoundaryConditions bc;
   for (int n = 0; n < mesh.nodeCount(); ++n) {
     const Eigen::Vector3d x = mesh.X.col(n);
@@ -84,6 +87,15 @@ TEST(NewtonSolver, AgreesWithDynamicRelaxationWithinItsTolerance) {
       bc.prescribed.push_back({n, Eigen::Vector3d(0, 0, -3.0), {false, false, true}});
   }
   bc.gravity = Eigen::Vector3d(0, 0, -9810);
+  return bc;
+}
+}  // namespace
+
+// An indentation problem with both solvers: DR's actual error (against Newton, converged
+// to 1e-8 mm) stays within its requested tolerance.
+TEST(NewtonSolver, AgreesWithDynamicRelaxationWithinItsTolerance) {
+  const TetMesh mesh = indentedBoxMesh();
+  const BoundaryConditions bc = indentedBoxLoads(mesh);
   const FeModel model(mesh, {{1, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1.04e-6}});
   Eigen::Matrix3Xd uN, uD;
   const SolveReport rn = solveNewton(model, bc, uN);
@@ -169,21 +181,9 @@ TEST(NewtonSolver, IterativeLinearSolverGivesTheDirectAnswer) {
 #ifndef BRAINSHIFT_HAVE_CHOLMOD
   GTEST_SKIP() << "the factor sizes are CHOLMOD's symbolic analysis";
 #endif
-  BoxMeshOptions o;
-  o.nx = o.ny = 6;
-  o.nz = 4;
-  o.size = Eigen::Vector3d(24, 24, 16);
-  o.jitter = 0.15;
-  TetMesh mesh = boxMesh(o);
+  TetMesh mesh = indentedBoxMesh();
   for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 12 ? 1 : 2;
-  BoundaryConditions bc;
-  for (int n = 0; n < mesh.nodeCount(); ++n) {
-    const Eigen::Vector3d x = mesh.X.col(n);
-    if (x.z() < 1e-9) bc.fixedNodes.push_back(n);
-    if (x.z() > 16 - 1e-9 && std::abs(x.x() - 12) <= 4 + 1e-9 && std::abs(x.y() - 12) <= 4 + 1e-9)
-      bc.prescribed.push_back({n, Eigen::Vector3d(0, 0, -3.0), {false, false, true}});
-  }
-  bc.gravity = Eigen::Vector3d(0, 0, -9810);
+  const BoundaryConditions bc = indentedBoxLoads(mesh);
   const FeModel model(mesh, {{1, Bimodular::fromYoungPoisson(1800, 900, 0.49), 1.04e-6},
                              {2, Ogden::fromYoungPoisson(3000, -4.7, 0.49), 1.04e-6}});
   NewtonOptions od, oi;

@@ -1,6 +1,7 @@
 #pragma once
 // Newton–Raphson for the static equilibrium f_int(u) = f_ext: consistent tangent,
-// adaptive load stepping, line search, sparse direct solves (CHOLMOD when available).
+// adaptive load stepping, line search, sparse direct solves (CHOLMOD when available) or
+// conjugate gradients preconditioned by the Cholesky of a one-ring approximation.
 #include <Eigen/Core>
 #include <string>
 

@@ -3,6 +3,9 @@
 #include <Eigen/SparseCholesky>
 #include <random>
 
+#include "fem/element_tangent.h"
+#include "fem/fe_model_data.h"
+#include "fem/linear_tet_kernel.h"
 #include "fem/tangent_stiffness.h"
 #include "fem_test_util.h"
 
@@ -149,4 +152,55 @@ TEST(TangentStiffness, ElementLumpedSlotCouplingIsOneRingAndPositiveDefinite) {
   const Eigen::MatrixXd de = Eigen::MatrixXd(Te.matrix()), dl = Eigen::MatrixXd(Tl.matrix());
   EXPECT_LE((de - dl).cwiseAbs().maxCoeff(), 1e-12 * de.cwiseAbs().maxCoeff());
   EXPECT_GT(de.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// What ElementLumped drops is exactly the cross-element part of every slot term:
+//   xᵀ(K_exact − K_lumped)x = Σ_s κ/(4V_s) [(Σ_{e∋s} V0_e ∇J_e·x)² − Σ_{e∋s} (V0_e ∇J_e·x)²],
+// evaluated here slot by slot from the element gradients, at a deformed state, across the
+// material interface.
+TEST(TangentStiffness, ElementLumpedDropsExactlyTheCrossElementSlotCoupling) {
+  const TetMesh mesh = twoRegionBox();
+  const FeModel model(mesh, twoRegionMaterials()[0], {TetFormulation::NodalAveragedPressure, 0});
+  const FeModelData& d = model.data();
+  std::mt19937 rng(9);
+  std::normal_distribution<double> N01;
+  Eigen::Matrix3Xd u(3, model.nodeCount()), x(3, model.nodeCount());
+  for (int i = 0; i < u.size(); ++i) u.data()[i] = 0.05 * N01(rng), x.data()[i] = N01(rng);
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.X(2, n) < 1e-9) {
+      bc.fixedNodes.push_back(n);
+      x.col(n).setZero();  // the tangents hold free DOFs only
+    }
+  const DofConstraints dofs = resolveBoundaryConditions(model, bc);
+  TangentStiffness Te(model, dofs, TangentStiffness::SlotCoupling::Exact),
+      Tl(model, dofs, TangentStiffness::SlotCoupling::ElementLumped);
+  Te.assemble(u);
+  Tl.assemble(u);
+  Eigen::VectorXd xf(Te.freeCount());
+  for (int i = 0; i < x.size(); ++i)
+    if (Te.freeIndex()[i] >= 0) xf[Te.freeIndex()[i]] = x.data()[i];
+  const Eigen::SparseMatrix<double> D = Te.matrix() - Tl.matrix();
+  const double got = xf.dot(D.selfadjointView<Eigen::Lower>() * xf);
+  std::vector<double> ax(static_cast<std::size_t>(d.elementCount()));  // V0_e ∇J_e·x per kernel element
+  for (int k = 0; k < d.elementCount(); ++k) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
+    kernel::deformationGradient(d.lin, k, u.data(), F.data());
+    const Eigen::Matrix<double, 12, 1> g = jacobianGradient<4>(linearGradients(d.lin, k), Eigen::Matrix3d(F));
+    for (int a = 0; a < 4; ++a) ax[k] += d.lin.V0[k] * g.segment<3>(3 * a).dot(x.col(d.lin.node[a][k]));
+  }
+  double expected = 0, scale = 0;
+  for (int s = 0; s < d.slotCount; ++s) {
+    double sum = 0, squares = 0, kappa = 0;
+    for (int j = d.slotStart[s]; j < d.slotStart[s + 1]; ++j) {
+      const int k = d.slotElement[j];
+      sum += ax[k];
+      squares += ax[k] * ax[k];
+      kappa = d.regions[d.elementRegion[d.schedule.order[k]]].kappa;
+    }
+    expected += kappa / (4 * d.slotVolume[s]) * (sum * sum - squares);
+    scale += kappa / (4 * d.slotVolume[s]) * sum * sum;
+  }
+  ASSERT_GT(std::abs(expected), 1e-3 * scale);  // the cut part is not negligible here
+  EXPECT_NEAR(got, expected, 1e-10 * scale);
 }

@@ -2,6 +2,7 @@
 // A rigid closed surface (e.g. the inner skull) that contact keeps nodes inside of.
 // The FE layer sees only this interface; the mesh layer implements it (CGAL AABB tree).
 #include <Eigen/Core>
+#include <Eigen/Dense>
 #include <limits>
 #include <vector>
 
@@ -10,7 +11,9 @@ namespace brainshift {
 /// Closest-point query on a closed, outward-oriented triangle surface.
 struct SurfaceQuery {
   Eigen::Vector3d closest;    ///< closest surface point, mm (LPS)
-  Eigen::Vector3d normal;     ///< outward unit normal there (angle-weighted pseudo-normal at edges/vertices)
+  /// outward unit normal there (angle-weighted pseudo-normal at edges/vertices); for a
+  /// smoothed surface the gradient of signedDistance (|normal| ≈ 1)
+  Eigen::Vector3d normal;
   double signedDistance = 0;  ///< |x − closest|, positive outside the surface (penetration), negative inside
 };
 
@@ -40,6 +43,34 @@ class RigidSurface {
   virtual SurfaceQuery queryCached(const Eigen::Vector3d& x, SurfaceQueryCache& cache) const {
     (void)cache;
     return query(x);
+  }
+  /// The query against the level set {signedDistance = level} (a node kept at the level
+  /// through its rest position): signedDistance − level, closest point on that level set.
+  /// Default: level 0 is query(x); otherwise shifted along the normal (exact where the
+  /// closest point of the surface is a facet's interior point).
+  virtual SurfaceQuery queryLevel(const Eigen::Vector3d& x, double level) const {
+    SurfaceQuery q = query(x);
+    if (level == 0) return q;
+    q.signedDistance -= level;
+    q.closest = x - q.signedDistance * q.normal;
+    return q;
+  }
+  /// queryLevel with a cache (queryCached's for level 0).
+  virtual SurfaceQuery queryLevelCached(const Eigen::Vector3d& x, double level, SurfaceQueryCache& cache) const {
+    return level == 0 ? queryCached(x, cache) : queryLevel(x, level);
+  }
+  /// ∇² of the gap queryLevel(x, level).signedDistance. Default, for a distance field: the
+  /// normal's central differences with step delta (which also rounds the jumps of a faceted
+  /// surface's normal), symmetrised and projected on the tangent plane (∇²d n = 0).
+  virtual Eigen::Matrix3d gapHessian(const Eigen::Vector3d& x, double level, double delta) const {
+    Eigen::Matrix3d dn;
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d e = delta * Eigen::Vector3d::Unit(j);
+      dn.col(j) = (queryLevel(x + e, level).normal - queryLevel(x - e, level).normal) / (2 * delta);
+    }
+    const Eigen::Vector3d n = queryLevel(x, level).normal;
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+    return P * (0.5 * (dn + dn.transpose())) * P;
   }
 };
 

@@ -26,6 +26,7 @@ add_library(reg_fem STATIC
   newton_solver.cpp
   quadratic_tet_mesh.cpp
   rest_stiffness_diagonal.cpp
+  smoothed_surface.cpp
   solve_report.cpp
   strain_energy.cpp
   surface_load.cpp

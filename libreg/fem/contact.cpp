@@ -5,18 +5,26 @@
 namespace brainshift {
 
 namespace {
-// Projects node i back onto the surface if q says it is outside; true when corrected.
+// Projects node i back onto the surface (its level) if q says it is outside; true when corrected.
 bool project(const SurfaceQuery& q, const Eigen::Vector3d& Xi, Eigen::Matrix3Xd& u, Eigen::Matrix3Xd& du, int i) {
   if (q.signedDistance <= 0) return false;
   // The increment actually taken this step ends on the surface...
   du.col(i) += q.closest - (Xi + u.col(i));
   u.col(i) = q.closest - Xi;
   // ...and carries no outward momentum into the next one.
-  const double outward = du.col(i).dot(q.normal);
-  if (outward > 0) du.col(i) -= outward * q.normal;
+  const Eigen::Vector3d n = q.normal.normalized();  // a smoothed surface's normal is a gradient, |n| ≈ 1
+  const double outward = du.col(i).dot(n);
+  if (outward > 0) du.col(i) -= outward * n;
   return true;
 }
 }  // namespace
+
+void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X) {
+  contact.levels.assign(contact.nodes.size(), 0.0);
+  if (!contact.surface) return;
+  for (std::size_t k = 0; k < contact.nodes.size(); ++k)
+    contact.levels[k] = contact.surface->query(X.col(contact.nodes[k])).signedDistance;
+}
 
 int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
                    Eigen::Matrix3Xd& du, int threads) {
@@ -27,7 +35,7 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
   for (int k = 0; k < n; ++k) {
     const int i = contact.nodes[k];
     if (!u.col(i).allFinite()) continue;
-    corrected += project(contact.surface->query(X.col(i) + u.col(i)), X.col(i), u, du, i);
+    corrected += project(contactQuery(contact, k, X.col(i) + u.col(i)), X.col(i), u, du, i);
   }
   return corrected;
 }
@@ -44,7 +52,8 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
     const Eigen::Vector3d x = X.col(i) + u.col(i);
     // A non-finite state is the solver's to report; the surface must not see it.
     if (!x.allFinite() || caches[k].provablyInside(x)) continue;
-    corrected += project(contact.surface->queryCached(x, caches[k]), X.col(i), u, du, i);
+    const double level = contact.levels.empty() ? 0.0 : contact.levels[static_cast<std::size_t>(k)];
+    corrected += project(contact.surface->queryLevelCached(x, level, caches[k]), X.col(i), u, du, i);
   }
   return corrected;
 }

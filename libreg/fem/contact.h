@@ -14,11 +14,24 @@ namespace brainshift {
 struct ContactConstraint {
   const RigidSurface* surface = nullptr;  ///< closed, outward-oriented; not owned
   std::vector<int> nodes;                 ///< node ids (free DOFs only)
+  /// Per node (as `nodes`): the level of the surface's signed distance it must stay at or
+  /// below (RigidSurface::queryLevel). Empty: 0 for all, the surface itself.
+  std::vector<double> levels;
 };
 
-/// For each contact node with x = X + u outside the surface (signed distance > 0):
+/// Contact node k's (an index into contact.nodes) query at position x, against its level.
+inline SurfaceQuery contactQuery(const ContactConstraint& contact, int k, const Eigen::Vector3d& x) {
+  return contact.surface->queryLevel(x, contact.levels.empty() ? 0.0 : contact.levels[static_cast<std::size_t>(k)]);
+}
+
+/// Sets every contact node's level to the surface's signed distance at its rest position X:
+/// each node then starts exactly on its own level set (for a smoothed surface, which passes
+/// near the nodes of the faceted outline it rounds, not through them).
+void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X);
+
+/// For each contact node with x = X + u outside the surface (signed distance above its level):
 ///   Δu ← Δu + (c − x),  u ← c − X  (c the closest surface point: Δu is the step actually taken),
-///   Δu ← Δu − max(0, Δu·n) n      (no outward momentum into the next step).
+///   Δu ← Δu − max(0, Δu·n) n      (no outward momentum into the next step; n the unit normal).
 /// Returns the number of nodes corrected. Parallel over nodes; allocation-free.
 int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
                    Eigen::Matrix3Xd& du, int threads);

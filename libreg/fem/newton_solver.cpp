@@ -299,8 +299,12 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       nc > 0 ? 16 * std::numeric_limits<double>::epsilon() * kPenalty * (X0.cwiseAbs().maxCoeff() + extent) : 0.0;
   auto query = [&](int k, const Eigen::Matrix3Xd& x) {
     const int i = contact.nodes[k];
-    return contact.surface->query(X0.col(i) + x.col(i));
+    return contactQuery(contact, k, X0.col(i) + x.col(i));
   };
+  // Nodes that touch the surface at the start (the skull: every one, each at its own
+  // level) are active from it: they are in contact, and the first solve needs them (left
+  // inactive, ~1/3 of them are pushed through and join only after it).
+  for (int k = 0; k < nc; ++k) active[k] = query(k, u).signedDistance >= -opt.contactTolerance;
   // Normal force λ_i + k g_i of an active node (negative while it pulls on the surface).
   auto contactPressure = [&](int k, const SurfaceQuery& q) { return mult[k] + kPenalty * q.signedDistance; };
   auto force = [&](const Eigen::Matrix3Xd& x, Eigen::Matrix3Xd& out) {
@@ -367,11 +371,12 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     auto t0 = Clock::now();
     T.assemble(x);
     // contact: the Hessian of λ g + k g²/2 on the free DOFs of active nodes,
-    //   k n nᵀ + (λ + k g) ∂n/∂x,
+    //   k ∇g ∇gᵀ + (λ + k g) ∇²g,
     // the second term (the surface's curvature, e.g. −(λ + k g)/R tangentially on a convex
-    // obstacle of radius R) by central differences of n, symmetrised and projected on the
-    // tangent plane (∇²g n = 0). Without it Newton converges only linearly while a loaded
-    // node slides over a curved surface. Lower triangle; the node's 3×3 block is in the pattern.
+    // obstacle of radius R) from RigidSurface::gapHessian (exact for a smoothed surface; for
+    // a faceted one, central differences of its normal). Without it Newton converges only
+    // linearly while a loaded node slides over a curved surface. Lower triangle; the node's
+    // 3×3 block is in the pattern.
     const bool refreshP = Tp && !(opt.reusePreconditioner && nc == 0 && precondCurrent);
     if (refreshP) Tp->assemble(x);
     if (nc > 0) {
@@ -382,21 +387,26 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         if (!active[k]) continue;
         const int i = contact.nodes[k];
         const Eigen::Vector3d xi = X0.col(i) + x.col(i);
-        const SurfaceQuery q = contact.surface->query(xi);
-        Eigen::Matrix3d dn;
-        for (int j = 0; j < 3; ++j) {
-          const Eigen::Vector3d e = delta * Eigen::Vector3d::Unit(j);
-          dn.col(j) = (contact.surface->query(xi + e).normal - contact.surface->query(xi - e).normal) / (2 * delta);
+        const double level = contact.levels.empty() ? 0.0 : contact.levels[static_cast<std::size_t>(k)];
+        const SurfaceQuery q = contact.surface->queryLevel(xi, level);
+        const Eigen::Matrix3d kn = kPenalty * q.normal * q.normal.transpose();
+        const Eigen::Matrix3d curvature = contactPressure(k, q) * contact.surface->gapHessian(xi, level, delta);
+        const Eigen::Matrix3d Kn = kn + curvature;
+        // P gets the curvature term's positive part only: where the surface bulges into the
+        // body (p ∇²g with negative eigenvalues, ~p/s at a rounded kink) it can make K
+        // indefinite, and P must stay SPD. K keeps it: CG answers K's system.
+        Eigen::Matrix3d Pn = Kn;
+        if (refreshP && Tp) {
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+          es.computeDirect(curvature);
+          Pn = kn + es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
         }
-        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - q.normal * q.normal.transpose();
-        const Eigen::Matrix3d Kn = kPenalty * q.normal * q.normal.transpose() +
-                                   contactPressure(k, q) * P * (0.5 * (dn + dn.transpose())) * P;
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) {
             const int fa = freeOf[3 * i + a], fb = freeOf[3 * i + b];
             if (fa < 0 || fb < 0 || fa < fb) continue;
             Kc.coeffRef(fa, fb) += Kn(a, b);
-            if (refreshP) Pc.coeffRef(fa, fb) += Kn(a, b);
+            if (refreshP) Pc.coeffRef(fa, fb) += Pn(a, b);
           }
       }
     }
@@ -461,11 +471,13 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   // iterates again.
   auto contactAccepted = [&](const Eigen::Matrix3Xd& x) {
     penetration = 0;
+    double separation = 0;  // largest gap of an active node: pushed by λ + k g > 0 while off the surface
     bool changed = false;
     std::vector<double> p(static_cast<std::size_t>(nc), 0.0);
     for (int k = 0; k < nc; ++k) {
       const SurfaceQuery q = query(k, x);
       penetration = std::max(penetration, q.signedDistance);
+      if (active[k]) separation = std::max(separation, -q.signedDistance);
       if (active[k]) {
         p[k] = contactPressure(k, q);
         if (p[k] < 0) {
@@ -480,7 +492,7 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
       }
     }
     activeNodes = static_cast<int>(std::count(active.begin(), active.end(), 1));
-    if (!changed && penetration <= opt.contactTolerance) return true;
+    if (!changed && penetration <= opt.contactTolerance && separation <= opt.contactTolerance) return true;
     if (changed) precondCurrent = false;  // P's penalty blocks k n nᵀ follow the active set
     mult = p;
     ++contactUpdates;

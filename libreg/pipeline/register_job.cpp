@@ -18,6 +18,7 @@
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
+#include "fem/smoothed_surface.h"
 #include "image/image_io.h"
 #include "image/labelmap.h"
 #include "image/segmentation_io.h"
@@ -106,10 +107,11 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   if (in.preopLabels.empty()) throw InputError("--labels: the preop labelmap is required");
   // Three attempts at Newton against the faceted outline stalled or cycled (docs/benchmarks.md):
   // refuse at once instead of load-stepping for many minutes without converging.
-  if (opt.solver == RegistrationSolver::Newton && opt.skullContact)
-    throw InputError("--solver newton (scene model.solver) needs --no-contact (scene model.skull_contact: false): "
-                     "Newton does not converge with the skull contact on the faceted preop brain outline; use "
-                     "dynamic relaxation for registration with the skull");
+  if (opt.solver == RegistrationSolver::Newton && opt.skullContact && opt.skullSurface == SkullSurface::Faceted)
+    throw InputError("--solver newton (scene model.solver) needs --skull-surface smoothed (scene model.skull_surface: "
+                     "\"smoothed\") or --no-contact (scene model.skull_contact: false): Newton does not converge with the "
+                     "skull contact on the faceted preop brain outline");
+  if (!(opt.skullSpacingMm > 0)) throw InputError("--skull-spacing-mm (scene model.skull_spacing_mm): must be > 0");
 
   // --- read ------------------------------------------------------------------------
   auto t = begin("read");
@@ -170,13 +172,22 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   std::unique_ptr<RigidSurface> skull;
   ContactConstraint contact;
   if (opt.skullContact) {
-    skull = makeRigidSurface(exteriorSurface(mesh));
+    const TriangleSurface outline = exteriorSurface(mesh);
+    skull = makeRigidSurface(outline);
+    std::string form = "the preop brain outline";
+    if (opt.skullSurface == SkullSurface::Smoothed) {
+      SmoothedSurfaceOptions so;
+      so.spacing = opt.skullSpacingMm;
+      so.threads = opt.threads;
+      skull = std::make_unique<SmoothedSurface>(*skull, outline.V.rowwise().minCoeff(), outline.V.rowwise().maxCoeff(), so);
+      form = "the preop brain outline smoothed (B-spline of its distance, spacing " + num(so.spacing) +
+             " mm), each node at its own level";
+    }
     const std::set<int> fixed(bc.fixedNodes.begin(), bc.fixedNodes.end());
     for (int n : exteriorNodes(mesh))
       if (!driven.count(n) && !fixed.count(n)) contact.nodes.push_back(n);
     contact.surface = skull.get();
-    conditions.push_back(std::to_string(contact.nodes.size()) +
-                         " exterior nodes in frictionless contact with the preop brain outline");
+    conditions.push_back(std::to_string(contact.nodes.size()) + " exterior nodes in frictionless contact with " + form);
   }
   std::set<int> meshLabelSet(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
   // Voids: the mechanics runs on the solid tets only (node ids mapped both ways).
@@ -191,6 +202,8 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
                          " inner nodes follow the walls by harmonic extension");
   }
   const TetMesh& feMesh = voids ? part.solid : mesh;
+  // A smoothed outline passes near its nodes, not through them: each keeps its rest level.
+  if (opt.skullContact && opt.skullSurface == SkullSurface::Smoothed) setRestLevels(contact, feMesh.X);
   std::vector<RegionMaterial> regions;
   for (int l : meshLabelSet) {
     if (opt.voidLabels.count(static_cast<Label>(l))) continue;

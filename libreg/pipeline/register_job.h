@@ -37,6 +37,12 @@ enum class RegistrationSolver {
   Newton              ///< consistent tangent, CHOLMOD; converged to round-off (the reference; slow)
 };
 
+/// The rigid surface of the skull contact.
+enum class SkullSurface {
+  Faceted,   ///< the preop brain outline's triangles (closest-point projection; dynamic relaxation only)
+  Smoothed,  ///< the tricubic B-spline of the outline's signed distance (C²: Newton converges on it; SmoothedSurface)
+};
+
 /// Model and output choices; the defaults are the registration model of DESIGN.md §3.
 struct RegistrationOptions {
   double meshSizeMm = 5.0;                 ///< CGAL cell size, mm (5: on the speed-against-error Pareto front, docs/benchmarks.md)
@@ -60,6 +66,13 @@ struct RegistrationOptions {
   Label fixedLabel = 4;                    ///< label whose inferior end is fixed (brainstem); absent: the mesh's inferior end
   double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm; 0: none (the evidence and the skull alone hold the brain)
   bool skullContact = true;                ///< undriven exterior nodes slide frictionlessly inside the preop brain outline
+  /// The outline's form in the contact; Newton needs Smoothed (on the faceted outline its
+  /// contact updates cycle, docs/benchmarks.md).
+  SkullSurface skullSurface = SkullSurface::Faceted;
+  /// Smoothed: B-spline grid spacing, mm. The outline is rounded over ~2 spacings: fine enough
+  /// not to bridge the interhemispheric fissure (at 2 mm its nodes ended 0.0175 mm apart in DR
+  /// and Newton, 8 mm mesh; at 1 mm 0.0084 mm, docs/benchmarks.md).
+  double skullSpacingMm = 1.0;
   double toleranceMm = 0.01;               ///< dynamic-relaxation displacement error bound, mm
   EvidenceOptions evidence;                ///< surface projection limits
   Interpolation interpolation = Interpolation::Linear;  ///< T1 resampling

@@ -68,7 +68,9 @@ std::string modelledSummary(const RegistrationOptions& opt, int tets, const std:
   for (const auto& [l, mat] : opt.materials)
     if (meshLabels.count(l) && !opt.voidLabels.count(l)) m += "; label " + std::to_string(l) + ": " + describe(mat);
   for (Label l : opt.voidLabels) m += "; label " + std::to_string(l) + ": void";
-  m += std::string(opt.skullContact ? ", frictionless skull contact" : "") +
+  m += std::string(opt.skullContact ? (opt.skullSurface == SkullSurface::Smoothed ? ", frictionless contact with the smoothed skull"
+                                                                                   : ", frictionless skull contact")
+                                    : "") +
        (opt.fixedInferiorMm > 0 ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed" : "") +
        (opt.solver == RegistrationSolver::Newton
             ? "; Newton (" + std::to_string(iterations) + " iterations)"

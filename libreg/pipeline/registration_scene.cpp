@@ -77,6 +77,12 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
     if (!(o.fixedInferiorMm >= 0)) m.fail("fixed_inferior_mm", "must be ≥ 0 (0: nothing fixed)");
     o.skullContact = m.boolean("skull_contact", o.skullContact);
+    const std::string skullSurface = m.string("skull_surface", "faceted");
+    if (skullSurface == "faceted") o.skullSurface = SkullSurface::Faceted;
+    else if (skullSurface == "smoothed") o.skullSurface = SkullSurface::Smoothed;
+    else m.fail("skull_surface", "'faceted' or 'smoothed', not '" + skullSurface + "'");
+    o.skullSpacingMm = m.number("skull_spacing_mm", o.skullSpacingMm);
+    if (!(o.skullSpacingMm > 0)) m.fail("skull_spacing_mm", "must be > 0");
     o.toleranceMm = m.number("tolerance_mm", o.toleranceMm);
     if (!(o.toleranceMm > 0)) m.fail("tolerance_mm", "must be > 0");
     o.evidence.maxProjectionMm = m.number("max_projection_mm", o.evidence.maxProjectionMm);

@@ -95,7 +95,7 @@ ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryC
   if (v.maxIterations > 0) o.maxSteps = v.maxIterations;
   o.history.enabled = true;
   o.history.interval = v.historyIntervalS > 0 ? v.historyIntervalS : v.durationS / 1000;
-  o.contact = {skull, contactNodes};
+  o.contact = {skull, contactNodes, {}};
   o.verbose = verbose;
   return o;
 }
@@ -160,7 +160,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     o.tolerance = scene.solver.toleranceMm;
     if (scene.solver.maxIterations > 0) o.maxIterations = scene.solver.maxIterations;
     o.verbose = verbose;
-    o.contact = {skull.get(), loads.contactNodes};
+    o.contact = {skull.get(), loads.contactNodes, {}};
     rep.solve = solveDynamicRelaxation(model, bc, u, o);
   } else if (scene.solver.type == "newton") {
     NewtonOptions o;
@@ -170,7 +170,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     o.factorThreads = scene.solver.factorThreads;
     parseNewtonLinearSolver(scene.solver.linearSolver, o.linearSolver);  // validated by readScene
     o.verbose = verbose;
-    o.contact = {skull.get(), loads.contactNodes};
+    o.contact = {skull.get(), loads.contactNodes, {}};
     rep.solve = solveNewton(model, bc, u, o);
   } else {
     const ExplicitDynamicsOptions o = sceneExplicitOptions(scene, bc, skull.get(), loads.contactNodes, verbose);

@@ -30,7 +30,7 @@ TEST(Contact, ProjectsCrossedNodesAndRemovesOutwardMomentum) {
   X << 0, 1, 0, 0, 1, 1;
   u << 0.2, 0, 0.1, 0, -1.5, -0.5;  // node 0 moved from z = 0.3 to −0.5 (crossed), node 1 to 0.5
   du << 0.1, 0.1, 0, 0, -0.8, -0.3;
-  const ContactConstraint c{&p, {0, 1}};
+  const ContactConstraint c{&p, {0, 1}, {}};
   EXPECT_EQ(enforceContact(c, X, u, du, 1), 1);
   EXPECT_NEAR(X(2, 0) + u(2, 0), 0.0, 1e-15);   // back on the plane
   EXPECT_NEAR(u(0, 0), 0.2, 1e-15);             // tangential position kept
@@ -87,7 +87,7 @@ TEST(Contact, FrictionlessPlaneEqualsRollerSupport) {
   const TiltedPlaneScene s;
   DynamicRelaxationOptions opt;
   opt.tolerance = 1e-4;
-  opt.contact = {&s.plane, s.bottom};
+  opt.contact = {&s.plane, s.bottom, {}};
   Eigen::Matrix3Xd u;
   const SolveReport rep = solveDynamicRelaxation(*s.model, s.bc, u, opt);
   ASSERT_EQ(rep.status, SolveStatus::Converged) << rep.message;
@@ -102,13 +102,13 @@ TEST(Contact, FrictionlessPlaneEqualsRollerSupport) {
 TEST(Contact, NewtonFrictionlessPlaneEqualsRollerSupportAndDynamicRelaxation) {
   const TiltedPlaneScene s;
   NewtonOptions no;
-  no.contact = {&s.plane, s.bottom};
+  no.contact = {&s.plane, s.bottom, {}};
   Eigen::Matrix3Xd un;
   const SolveReport rn = solveNewton(*s.model, s.bc, un, no);
   ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
   DynamicRelaxationOptions dro;
   dro.tolerance = 1e-4;
-  dro.contact = {&s.plane, s.bottom};
+  dro.contact = {&s.plane, s.bottom, {}};
   Eigen::Matrix3Xd ud;
   ASSERT_TRUE(solveDynamicRelaxation(*s.model, s.bc, ud, dro).converged());
   const double errRollers = (un - s.uRollers).colwise().norm().maxCoeff();

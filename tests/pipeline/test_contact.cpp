@@ -58,7 +58,7 @@ TEST(Contact, BlockStopsAtARigidWallAndSlidesFreely) {
   const auto* wall = w.wall.get();
   DynamicRelaxationOptions o;
   o.tolerance = 1e-5;
-  o.contact = {wall, face};
+  o.contact = {wall, face, {}};
   Eigen::Matrix3Xd u;
   const SolveReport r = solveDynamicRelaxation(model, bc, u, o);
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
@@ -90,11 +90,11 @@ TEST(Contact, NewtonMatchesDynamicRelaxationAtARigidWall) {
   const auto* wall = w.wall.get();
   DynamicRelaxationOptions o;
   o.tolerance = 1e-5;
-  o.contact = {wall, face};
+  o.contact = {wall, face, {}};
   Eigen::Matrix3Xd ud, un;
   ASSERT_TRUE(solveDynamicRelaxation(model, bc, ud, o).converged());
   NewtonOptions no;
-  no.contact = {wall, face};
+  no.contact = {wall, face, {}};
   const SolveReport rn = solveNewton(model, bc, un, no);
   ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
   const Eigen::Matrix3Xd x = mesh.X + un;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
+#include <regex>
 #include <fstream>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include "core/node_selection.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
+#include "mesh/mesh_io.h"
 #include "phantom_writer.h"
 #include "pipeline/intraop_evidence.h"
 #include "pipeline/register_job.h"
@@ -310,23 +312,81 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
 INSTANTIATE_TEST_SUITE_P(VoidNewtonQuadraticLinear, RegisterModels, ::testing::Values(0, 1, 2, 3));
 
 // Newton with the skull contact does not converge on the faceted outline: refused before any
-// work, naming both options, with nothing written.
-TEST(RegisterJob, NewtonWithTheSkullContactIsRefusedNamingTheOptions) {
+// work, naming the options that make it run, with nothing written.
+TEST(RegisterJob, NewtonWithTheFacetedSkullIsRefusedNamingTheOptions) {
   const fs::path out = fs::temp_directory_path() / ("brainshift_register_newton_contact_" + std::to_string(::getpid()));
   fs::remove_all(out);
   RegistrationOptions o = coarse();
   o.solver = RegistrationSolver::Newton;
   o.skullContact = true;
+  o.skullSurface = SkullSurface::Faceted;
   try {
     runRegistration(inputs(), o, out);
-    FAIL() << "Newton with the skull contact ran";
+    FAIL() << "Newton with the faceted skull ran";
   } catch (const InputError& e) {
     const std::string m = e.what();
+    EXPECT_NE(m.find("--skull-surface smoothed"), std::string::npos) << m;
+    EXPECT_NE(m.find("skull_surface"), std::string::npos) << m;
     EXPECT_NE(m.find("--no-contact"), std::string::npos) << m;
     EXPECT_NE(m.find("skull_contact"), std::string::npos) << m;
     EXPECT_NE(m.find("--solver newton"), std::string::npos) << m;
   }
   EXPECT_FALSE(fs::exists(out));
+}
+
+// With the smoothed skull, Newton converges, and dynamic relaxation's answer is within its
+// requested tolerance of Newton's at every node (issue: "DR's actual error against the
+// Newton solution stays within its requested tolerance"), contact included: a 40 mm patch of
+// the top of the brain sinks 6 mm and the rest slides inside the outline.
+TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSkull) {
+  const fs::path base = fs::temp_directory_path() / ("brainshift_register_smoothed_skull_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RegistrationOptions o = coarse();
+  o.figures = false;
+  o.skullSurface = SkullSurface::Smoothed;
+  ImageMeshOptions mo;
+  mo.sizeMm = o.meshSizeMm;
+  mo.labels = o.meshLabels;
+  const TetMesh mesh = meshLabelImage(readLabelImage(inputs().preopLabels), mo);
+  const std::vector<int> exterior = exteriorNodes(mesh);
+  double zTop = -1e9;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int n : exterior) zTop = std::max(zTop, mesh.X(2, n)), centre += mesh.X.col(n) / exterior.size();
+  std::vector<int> patch;
+  for (int n : exterior)
+    if (mesh.X(2, n) > zTop - 15 && (mesh.X.col(n) - centre).head<2>().norm() < 20) patch.push_back(n);
+  ASSERT_GE(patch.size(), 5u);
+  const fs::path nodes = base.string() + "_nodes.txt";
+  writeNodeFile(nodes, patch, Eigen::Vector3d(0, 0, -6));
+  RegistrationInputs in = inputs();
+  in.evidence.nodeDisplacements = nodes;
+  auto displacement = [](const fs::path& dir) {
+    MeshFields f;
+    readMeshVtu(dir / "mesh_intraop.vtu", &f);
+    return Eigen::MatrixXd(pointField(f, "displacement", "mesh_intraop.vtu"));
+  };
+  o.solver = RegistrationSolver::Newton;
+  const RegistrationOutcome rn = runRegistration(in, o, base / "newton");
+  ASSERT_EQ(rn.solve.status, SolveStatus::Converged) << rn.solve.message;
+  EXPECT_NE(rn.report.modelled.find("smoothed skull"), std::string::npos) << rn.report.modelled;
+  o.solver = RegistrationSolver::DynamicRelaxation;
+  o.toleranceMm = 0.01;
+  const RegistrationOutcome rd = runRegistration(in, o, base / "dr");
+  ASSERT_EQ(rd.solve.status, SolveStatus::Converged) << rd.solve.message;
+  const Eigen::MatrixXd un = displacement(base / "newton"), ud = displacement(base / "dr");
+  ASSERT_EQ(un.cols(), ud.cols());
+  const double diff = (un - ud).colwise().norm().maxCoeff();
+  std::printf("smoothed skull, 8 mm: max |u_DR - u_Newton| %.4f mm (DR tolerance %.3g mm), max |u| %.2f mm\n%s\n", diff,
+              o.toleranceMm, un.colwise().norm().maxCoeff(), rn.solve.message.c_str());
+  EXPECT_LT(diff, o.toleranceMm);
+  // The skull took part: Newton ended with contact nodes pressing on it, none through it.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(rn.solve.message, m, std::regex("contact: ([0-9]+) of [0-9]+ nodes active, max penetration ([-+.e0-9]+) mm")))
+      << rn.solve.message;
+  EXPECT_GT(std::stoi(m[1]), 100);
+  EXPECT_LT(std::stod(m[2]), 1e-5);
+  fs::remove_all(base);
+  fs::remove(nodes);
 }
 
 TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {

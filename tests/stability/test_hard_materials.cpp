@@ -146,7 +146,7 @@ struct RetractorScene {
 TEST(RetractorIndentation, OgdenBlockUnderRigidBladeConvergesWithoutPenetration) {
   const RetractorScene s;
   DynamicRelaxationOptions o;
-  o.contact = {&s.blade, s.top};
+  o.contact = {&s.blade, s.top, {}};
   Eigen::Matrix3Xd u;
   const SolveReport r = solveDynamicRelaxation(s.model, s.bc, u, o);
   std::printf("retractor 45 %%: %s; local compression %.1f %%, deepest contact node %.2g mm\n", r.message.c_str(),
@@ -164,7 +164,7 @@ TEST(RetractorIndentation, OgdenBlockUnderRigidBladeConvergesWithoutPenetration)
 TEST(RetractorIndentation, NewtonWithContactAgreesWithDynamicRelaxation) {
   const RetractorScene s;
   NewtonOptions no;
-  no.contact = {&s.blade, s.top};
+  no.contact = {&s.blade, s.top, {}};
   no.minLoadIncrement = 1e-2;  // fail fast instead of crawling
   DynamicRelaxationOptions o;
   o.contact = no.contact;

@@ -84,7 +84,7 @@ void addRegisterCommand(CLI::App& app) {
     RegistrationInputs in;
     RegistrationOptions o;
     std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation",
-                parenchyma = "bimodular";
+                parenchyma = "bimodular", skullSurface = "faceted";
     std::vector<int> voidLabels;
     std::vector<std::string> labelSizes;
     bool quiet = false, verbose = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
@@ -110,6 +110,8 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--evidence-smoothing-mm", a->o.evidence.smoothingMm, "σ of the moving-least-squares smoothing of surface/labelmap displacements over the driven nodes, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_option("--interpolation", a->interpolation, "T1 resampling: linear | bspline")->check(CLI::IsMember({"linear", "bspline"}))->capture_default_str();
   c->add_flag("--no-contact", a->noContact, "no skull contact (undriven surface nodes free)");
+  c->add_option("--skull-surface", a->skullSurface, "skull contact surface: faceted (preop outline) | smoothed (B-spline of its distance; needed by --solver newton)")->check(CLI::IsMember({"faceted", "smoothed"}))->capture_default_str();
+  c->add_option("--skull-spacing-mm", a->o.skullSpacingMm, "smoothed skull: B-spline grid spacing, mm")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--fixed-inferior-mm", a->o.fixedInferiorMm, "fix the brainstem's exterior nodes this far above its lowest point, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
   a->tumourGiven = c->add_option("--tumour-stiffness", a->tumourStiffness, "tumour: bi-modular with the parenchyma's moduli × this")->check(CLI::PositiveNumber)->capture_default_str();
   a->ventricleGiven = c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: bi-modular like the parenchyma")->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -147,6 +149,7 @@ void addRegisterCommand(CLI::App& app) {
         throw CLI::ValidationError("evidence", "give --intraop-surface, --preop-landmarks/--intraop-landmarks, --node-displacements or --intraop-labels with --labels-as-evidence");
       o.interpolation = a->interpolation == "bspline" ? Interpolation::BSpline : Interpolation::Linear;
       o.skullContact = !a->noContact;
+      o.skullSurface = a->skullSurface == "smoothed" ? SkullSurface::Smoothed : SkullSurface::Faceted;
       o.figures = !a->noFigures;
       o.element = a->element == "linear"      ? TetFormulation::Linear
                   : a->element == "quadratic" ? TetFormulation::Quadratic

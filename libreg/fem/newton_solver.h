@@ -34,7 +34,7 @@ struct NewtonOptions {
   bool verbose = false;                 ///< progress on stderr
   ContactConstraint contact;            ///< frictionless rigid contact (none when contact.surface is null)
   double contactPenalty = 1e3;          ///< penalty stiffness / (largest P-wave modulus × typical element size)
-  double contactTolerance = 1e-6;       ///< mm: largest penetration accepted at convergence
+  double contactTolerance = 1e-6;       ///< mm: largest penetration, and largest gap of an active node, at convergence
   int maxContactUpdates = 30;           ///< augmented-Lagrangian multiplier updates per load step
   /// Bytes the Cholesky factor may take (CHOLMOD's symbolic prediction of its values, made
   /// before any factorisation: a lower bound of the memory used); above it the solve stops
@@ -81,12 +81,16 @@ struct NewtonOptions {
 /// fallback: a P that is not positive definite even shifted cuts the load step.
 ///
 /// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
-/// distance of contact node i outside the surface (normal n_i at the closest point) and
-/// multiplier λ_i ≥ 0, an active node carries p_i = λ_i + k g_i along n_i, i.e. the energy
-/// gains λ_i g_i + k g_i²/2 and K gains k n_i n_iᵀ + p_i ∂n_i/∂x (the surface curvature).
-/// The active set is frozen during Newton iterations and re-detected after they converge:
-/// nodes with g_i > contactTolerance join it, nodes with p_i < 0 (pulling on the surface)
-/// leave it; then λ_i ← p_i, until the set is unchanged and max g ≤ contactTolerance.
+/// distance of contact node i outside the surface (or above its level,
+/// ContactConstraint::levels; normal n_i = ∇g_i) and multiplier λ_i ≥ 0, an active node
+/// carries p_i = λ_i + k g_i along n_i, i.e. the energy gains λ_i g_i + k g_i²/2 and K gains
+/// k n_i n_iᵀ + p_i ∇²g_i (the surface curvature; P only its positive part, to stay SPD).
+/// Nodes on the surface at the start are active from it. The active set is frozen during
+/// Newton iterations and re-detected after they converge: nodes with g_i > contactTolerance
+/// join it, nodes with p_i < 0 (pulling on the surface) leave it; then λ_i ← p_i, until the
+/// set is unchanged and every active node is within contactTolerance of the surface.
+/// On a faceted surface the updates cycle where nodes meet edges (docs/benchmarks.md): use
+/// a smoothed one (SmoothedSurface).
 /// Nodes the predictor pushes through the surface are put back onto it; a predictor that
 /// could carry a node more than half an element deep cuts the load step (a thin obstacle
 /// could be passed through).

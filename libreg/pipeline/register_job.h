@@ -69,9 +69,9 @@ struct RegistrationOptions {
   /// The outline's form in the contact; Newton needs Smoothed (on the faceted outline its
   /// contact updates cycle, docs/benchmarks.md).
   SkullSurface skullSurface = SkullSurface::Faceted;
-  /// Smoothed: B-spline grid spacing, mm. The outline is rounded over ~2 spacings: fine enough
-  /// not to bridge the interhemispheric fissure (at 2 mm its nodes ended 0.0175 mm apart in DR
-  /// and Newton, 8 mm mesh; at 1 mm 0.0084 mm, docs/benchmarks.md).
+  /// Smoothed: B-spline grid spacing, mm. The outline's edges are rounded over ~2 spacings
+  /// (1 mm: close to the faceted outline, narrower than the interhemispheric fissure); the
+  /// grid's set-up takes ~2 s at 1 mm, ~0.4 s at 2 mm (docs/benchmarks.md).
   double skullSpacingMm = 1.0;
   double toleranceMm = 0.01;               ///< dynamic-relaxation displacement error bound, mm
   EvidenceOptions evidence;                ///< surface projection limits

@@ -8,6 +8,7 @@
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
+#include "fem/smoothed_surface.h"
 #include "mesh/rigid_surface_aabb.h"
 
 using namespace brainshift;
@@ -103,4 +104,35 @@ TEST(Contact, NewtonMatchesDynamicRelaxationAtARigidWall) {
   const double diff = (un - ud).colwise().norm().maxCoeff();
   std::printf("wall: Newton vs DR max nodal difference %.2e mm\n%s\n", diff, rn.message.c_str());
   EXPECT_LT(diff, o.tolerance);
+}
+
+// The smoothed stand-in for a faceted surface: around a box's edge the faceted normal jumps
+// by 90°, the smoothed one turns continuously (Newton's contact needs that), and on the
+// faces, away from the edge, both are the face normal.
+TEST(Contact, SmoothedSurfaceTurnsContinuouslyWhereTheFacetsNormalJumps) {
+  const std::unique_ptr<RigidSurface> box = makeRigidSurface(boxSurface({0, 0, 0}, {10, 10, 10}));
+  SmoothedSurfaceOptions so;
+  so.spacing = 0.5;
+  const SmoothedSurface smooth(*box, Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10), so);
+  double jumpFaceted = 0, jumpSmoothed = 0;
+  Eigen::Vector3d lastF, lastS;
+  // A quarter circle of radius 0.3 mm about the edge x = z = 10 (y = 5), outside the box.
+  for (int deg = -30; deg <= 120; ++deg) {
+    const double th = deg * M_PI / 180;
+    const Eigen::Vector3d x(10 + 0.3 * std::cos(th), 5, 10 + 0.3 * std::sin(th));
+    const Eigen::Vector3d nf = box->query(x).normal, ns = smooth.query(x).normal.normalized();
+    if (deg > -30) {
+      jumpFaceted = std::max(jumpFaceted, (nf - lastF).norm());
+      jumpSmoothed = std::max(jumpSmoothed, (ns - lastS).norm());
+    }
+    lastF = nf;
+    lastS = ns;
+  }
+  std::printf("normal change per 1° around the edge: faceted %.3f, smoothed %.3f\n", jumpFaceted, jumpSmoothed);
+  EXPECT_GT(jumpFaceted, 0.5);   // the pseudo-normal: face, edge, face
+  EXPECT_LT(jumpSmoothed, 0.1);  // 90° spread over ~2 spacings
+  // Mid-face the two agree.
+  const Eigen::Vector3d mid(10.2, 5, 5);
+  EXPECT_LT((smooth.query(mid).normal - box->query(mid).normal).norm(), 1e-6);
+  EXPECT_NEAR(smooth.query(mid).signedDistance, 0.2, 1e-6);
 }

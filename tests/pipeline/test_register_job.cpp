@@ -404,8 +404,11 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
       "\"element\": \"quadratic\", \"solver\": \"newton\", \"void_labels\": [2], \"refine_evidence_mm\": 2,"
       "\"label_size_mm\": {\"3\": 2.5}, \"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": 20, \"size_mm\": 2}],"
       "\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 9000, \"nu\": 0.45}],"
-      "\"parenchyma\": {\"model\": \"ogden\", \"E_Pa\": 1200, \"alpha\": -4.7}");
+      "\"parenchyma\": {\"model\": \"ogden\", \"E_Pa\": 1200, \"alpha\": -4.7},"
+      "\"skull_surface\": \"smoothed\", \"skull_spacing_mm\": 1.5");
   EXPECT_EQ(o.element, TetFormulation::Quadratic);
+  EXPECT_EQ(o.skullSurface, SkullSurface::Smoothed);
+  EXPECT_EQ(o.skullSpacingMm, 1.5);
   EXPECT_EQ(o.solver, RegistrationSolver::Newton);
   EXPECT_EQ(o.voidLabels, std::set<Label>{2});
   EXPECT_EQ(o.evidenceRefineMm, 2.0);
@@ -427,6 +430,8 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   expectError("\"solver\": \"cg\"", "model.solver");
   expectError("\"solver\": \"newton\", \"tolerance_mm\": 0.01", "model.tolerance_mm");  // DR's only
   expectError("\"evidence_smoothing_mm\": -1", "model.evidence_smoothing_mm");
+  expectError("\"skull_surface\": \"spline\"", "model.skull_surface");
+  expectError("\"skull_spacing_mm\": 0", "model.skull_spacing_mm");
   expectError("\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 900, \"nu\": 0.5}]", "materials[0]");
   expectError("\"parenchyma\": {\"model\": \"bimodular\", \"labels\": [1]}", "model.parenchyma");
   expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");

@@ -96,14 +96,18 @@ std::vector<Config> sweep(double referenceMm, const std::vector<double>& meshSiz
   for (double s : {6.0, 4.0}) add("element", "linear_" + str(s), {"--element", "linear"}, s)->element = "linear";
   add("element", "quadratic_6", {"--element", "quadratic"}, 6.0)->element = "quadratic";
   for (double t : {0.1, 0.03, 0.003}) add("tolerance", "tol_" + str(t), {"--tolerance-mm", str(t)}, 4.0)->solver = "DR " + str(t);
-  // Newton does not converge with the skull contact (docs/benchmarks.md): the solvers are
-  // compared on the model without it, DR beside Newton.
-  for (const char* solver : {"newton", "dr"}) {
-    auto* c = add("solver", std::string(solver) + "_6_no_contact", {"--no-contact"}, 6.0);
-    if (std::string(solver) == "newton") c->args.insert(c->args.end(), {"--solver", "newton"});
-    c->solver = std::string(solver) == "newton" ? "Newton" : "DR 0.01";
-    c->structures = "all, no skull contact";
-  }
+  // Newton does not converge on the faceted skull (docs/benchmarks.md): the solvers are
+  // compared on the smoothed skull and without the skull, DR beside Newton.
+  for (const char* skull : {"smoothed_skull", "no_contact"})
+    for (const char* solver : {"newton", "dr"}) {
+      const bool smoothed = std::string(skull) == "smoothed_skull";
+      auto* c = add("solver", std::string(solver) + "_6_" + skull,
+                    smoothed ? std::vector<std::string>{"--skull-surface", "smoothed"} : std::vector<std::string>{"--no-contact"},
+                    6.0);
+      if (std::string(solver) == "newton") c->args.insert(c->args.end(), {"--solver", "newton"});
+      c->solver = std::string(solver) == "newton" ? "Newton" : "DR 0.01";
+      c->structures = smoothed ? "all, smoothed skull" : "all, no skull contact";
+    }
   add("material", "neo_hookean_4", {"--parenchyma", "neo-hookean"}, 4.0)->material = "neo-Hookean";
   add("material", "ogden_4", {"--parenchyma", "ogden"}, 4.0)->material = "Ogden";
   add("structures", "parenchyma_only_4", {"--ventricle-e", "0", "--tumour-stiffness", "1"}, 4.0)->structures =

@@ -1,6 +1,8 @@
 #include "fem/tangent_stiffness.h"
 
 #include <Eigen/LU>
+#include <omp.h>
+
 #include <algorithm>
 
 #include "fem/element_tangent.h"
@@ -64,6 +66,31 @@ TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& d
   K_.resize(nFree_, nFree_);
   K_.setFromTriplets(trip.begin(), trip.end());
   K_.makeCompressed();
+  // Parallel assembly (linear tets): the schedule's private elements of part t touch only
+  // nodes no other part touches, so they write only K's columns of those nodes. A slot whose
+  // whole patch lies in one part's nodes is that part's too; the rest is added serially.
+  parts_ = d.quadratic() ? 1 : std::max(1, d.schedule.threads);
+  partSlots_.assign(static_cast<std::size_t>(parts_), {});
+  serialSlots_.clear();
+  if (!d.quadratic() && d.formulation == TetFormulation::NodalAveragedPressure) {
+    std::vector<int> owner(static_cast<std::size_t>(N), -1);
+    if (parts_ > 1)
+      for (int t = 0; t < parts_; ++t)
+        for (const auto& r : d.schedule.privateRanges[t])
+          for (int k = r.begin; k < r.end; ++k)
+            for (int c = 0; c < 4; ++c) owner[d.lin.node[c][k]] = t;
+    for (int sl = 0; sl < d.slotCount; ++sl) {
+      int part = parts_ > 1 ? -2 : 0;  // −2: not yet seen
+      for (int q = d.slotStart[sl]; q < d.slotStart[sl + 1] && part != -1; ++q)
+        for (int c = 0; c < 4; ++c) {
+          const int o = owner[d.lin.node[c][d.slotElement[q]]];
+          if (parts_ == 1) continue;
+          part = (part == -2 || part == o) && o >= 0 ? o : -1;
+        }
+      if (part >= 0) partSlots_[part].push_back(sl);
+      else serialSlots_.push_back(sl);
+    }
+  }
 }
 
 void TangentStiffness::add(int r, int c, double v) {
@@ -92,21 +119,24 @@ void TangentStiffness::assemble(const Eigen::Matrix3Xd& u) {
   const int M = d.elementCount();
   if (!d.quadratic()) {
     const bool averaged = d.formulation == TetFormulation::NodalAveragedPressure;
+    const int nt = parts_;
     std::vector<double> slotJ, slotSum(static_cast<std::size_t>(d.slotCount), 0.0), Je(static_cast<std::size_t>(M));
     std::vector<Eigen::Matrix<double, 12, 1>> gradJ;
     if (averaged) {
       gradJ.resize(static_cast<std::size_t>(M));
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
       for (int k = 0; k < M; ++k) {
         Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
         kernel::deformationGradient(d.lin, k, u.data(), F.data());
         Je[k] = F.determinant();
         gradJ[k] = jacobianGradient<4>(linearGradients(d.lin, k), F);
-        for (int c = 0; c < 4; ++c) slotSum[d.lin.slot[c][k]] += d.lin.V0[k] * Je[k];
       }
+      for (int k = 0; k < M; ++k)
+        for (int c = 0; c < 4; ++c) slotSum[d.lin.slot[c][k]] += d.lin.V0[k] * Je[k];
       slotJ.resize(slotSum.size());
       for (int s = 0; s < d.slotCount; ++s) slotJ[s] = slotSum[s] / d.slotVolume[s];
     }
-    for (int k = 0; k < M; ++k) {
+    auto element = [&](int k) {
       const KernelRegion& reg = d.regions[d.elementRegion[d.schedule.order[k]]];
       Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Fr;
       kernel::deformationGradient(d.lin, k, u.data(), Fr.data());
@@ -128,37 +158,62 @@ void TangentStiffness::assemble(const Eigen::Matrix3Xd& u) {
         Ke += w * d.lin.V0[k] * d.lin.V0[k] * gradJ[k] * gradJ[k].transpose();
       }
       addElement<4>(nodes, Ke);
-    }
-    if (averaged && coupling_ == SlotCoupling::Exact) {
-      // Σ_s κ/(4V_s) g_s g_sᵀ with g_s = Σ_{e∋s} V0_e ∇J_e, accumulated sparsely per slot.
-      std::vector<std::vector<std::pair<int, double>>> g(static_cast<std::size_t>(d.slotCount));
-      std::vector<double> slotKappa(static_cast<std::size_t>(d.slotCount), 0.0);
-      for (int k = 0; k < M; ++k) {
-        const double kappa = d.regions[d.elementRegion[d.schedule.order[k]]].kappa;
-        for (int c = 0; c < 4; ++c) {
-          const int s = d.lin.slot[c][k];
-          slotKappa[s] = kappa;
-          for (int a = 0; a < 4; ++a)
-            for (int i = 0; i < 3; ++i) g[s].emplace_back(3 * d.lin.node[a][k] + i, d.lin.V0[k] * gradJ[k][3 * a + i]);
-        }
+    };
+    // Σ_s κ/(4V_s) g_s g_sᵀ with g_s = Σ_{e∋s} V0_e ∇J_e, one slot at a time: the entries
+    // of K's columns [c0, c1).
+    auto slot = [&](int s, std::vector<std::pair<int, double>>& v, std::vector<std::pair<int, double>>& merged,
+                    int c0, int c1) {
+      const int first = d.slotElement[d.slotStart[s]];
+      const double kappa = d.regions[d.elementRegion[d.schedule.order[first]]].kappa;  // one region per slot
+      if (kappa <= 0) return;
+      v.clear();
+      for (int q = d.slotStart[s]; q < d.slotStart[s + 1]; ++q) {
+        const int k = d.slotElement[q];
+        for (int a = 0; a < 4; ++a)
+          for (int i = 0; i < 3; ++i) v.emplace_back(3 * d.lin.node[a][k] + i, d.lin.V0[k] * gradJ[k][3 * a + i]);
       }
-      for (int s = 0; s < d.slotCount; ++s) {
-        if (slotKappa[s] <= 0) continue;
-        auto& v = g[s];
-        std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-        std::vector<std::pair<int, double>> merged;  // (free dof, value)
-        for (const auto& [dof, val] : v) {
-          const int fdof = freeOf_[dof];
-          if (fdof < 0) continue;
-          if (!merged.empty() && merged.back().first == fdof) merged.back().second += val;
-          else merged.emplace_back(fdof, val);
-        }
-        const double w = slotKappa[s] / (4.0 * d.slotVolume[s]);
+      std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      merged.clear();  // (free dof, value)
+      for (const auto& [dof, val] : v) {
+        const int fdof = freeOf_[dof];
+        if (fdof < 0) continue;
+        if (!merged.empty() && merged.back().first == fdof) merged.back().second += val;
+        else merged.emplace_back(fdof, val);
+      }
+      const double w = kappa / (4.0 * d.slotVolume[s]);
+      for (const auto& [c, vc] : merged) {
+        if (c < c0 || c >= c1) continue;
         for (const auto& [r, vr] : merged)
-          for (const auto& [c, vc] : merged)
-            if (r >= c) add(r, c, w * vr * vc);
+          if (r >= c) add(r, c, w * vr * vc);
+      }
+    };
+    const bool slots = averaged && coupling_ == SlotCoupling::Exact;
+    // Each part's private elements and slots in parallel (disjoint columns of K), then the rest.
+#pragma omp parallel num_threads(nt) if (nt > 1)
+    {
+      std::vector<std::pair<int, double>> v, merged;
+#pragma omp for schedule(static, 1)
+      for (int t = 0; t < nt; ++t) {
+        if (nt == 1) {
+          for (int k = 0; k < M; ++k) element(k);
+        } else {
+          for (const auto& r : d.schedule.privateRanges[t])
+            for (int k = r.begin; k < r.end; ++k) element(k);
+        }
+        if (slots)
+          for (int s : partSlots_[t]) slot(s, v, merged, 0, nFree_);
+      }
+      // The slots across parts: every thread takes its own share of K's columns of each.
+      if (slots) {
+        const int t = omp_get_thread_num(), n = omp_get_num_threads();
+        const int c0 = static_cast<int>(static_cast<long>(nFree_) * t / n), c1 = static_cast<int>(static_cast<long>(nFree_) * (t + 1) / n);
+        for (int s : serialSlots_) slot(s, v, merged, c0, c1);
       }
     }
+    if (nt > 1)
+      for (int t = 0; t < nt; ++t)
+        for (const auto& r : d.schedule.interfaceRanges[t])
+          for (int k = r.begin; k < r.end; ++k) element(k);
     return;
   }
   const bool meanDil = d.formulation == TetFormulation::QuadraticMeanDilatation;

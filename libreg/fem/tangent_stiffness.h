@@ -32,7 +32,8 @@ class TangentStiffness {
   int freeCount() const { return nFree_; }
   /// Free-DOF index of global DOF 3·node + component, −1 if constrained.
   const std::vector<int>& freeIndex() const { return freeOf_; }
-  /// Assembles K_ff at displacement u (serial).
+  /// Assembles K_ff at displacement u (linear tets: the schedule's parts in parallel, their
+  /// interface serially; quadratic: serial).
   void assemble(const Eigen::Matrix3Xd& u);
   /// Lower triangle of K_ff (column-major, compressed; pattern fixed after construction).
   const Eigen::SparseMatrix<double>& matrix() const { return K_; }
@@ -47,6 +48,9 @@ class TangentStiffness {
   std::vector<int> freeOf_;
   int nFree_ = 0;
   Eigen::SparseMatrix<double> K_;
+  int parts_ = 1;                             // parallel parts (the element schedule's)
+  std::vector<std::vector<int>> partSlots_;   // averaged pressure: slots whose patch is one part's
+  std::vector<int> serialSlots_;              // the other slots
 };
 
 }  // namespace brainshift

@@ -204,3 +204,34 @@ TEST(TangentStiffness, ElementLumpedDropsExactlyTheCrossElementSlotCoupling) {
   ASSERT_GT(std::abs(expected), 1e-3 * scale);  // the cut part is not negligible here
   EXPECT_NEAR(got, expected, 1e-10 * scale);
 }
+
+// The parallel assembly (each part's private elements and slots at once, the interface
+// after) gives the serial matrix, for every linear formulation and slot coupling.
+TEST(TangentStiffness, ParallelAssemblyEqualsSerial) {
+  TetMesh mesh = jitteredBox(8);
+  for (int t = 0; t < mesh.tetCount(); ++t) mesh.labels[t] = mesh.X(0, mesh.tets(0, t)) < 3 ? 1 : 2;
+  const std::vector<RegionMaterial> regs = twoRegionMaterials()[0];
+  BoundaryConditions bc;
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.X(2, n) < 1e-9) bc.fixedNodes.push_back(n);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N01;
+  Eigen::Matrix3Xd u(3, mesh.nodeCount());
+  for (int i = 0; i < u.size(); ++i) u.data()[i] = 0.02 * N01(rng);
+  using C = TangentStiffness::SlotCoupling;
+  for (TetFormulation f : {TetFormulation::Linear, TetFormulation::NodalAveragedPressure})
+    for (C c : {C::Exact, C::ElementLumped}) {
+      Eigen::SparseMatrix<double> K[2];
+      for (int threads : {1, 3}) {
+        const FeModel model(mesh, regs, {f, threads});
+        if (threads > 1) {
+          for (int t = 0; t < threads; ++t) ASSERT_FALSE(model.data().schedule.privateRanges[t].empty());
+        }
+        TangentStiffness T(model, resolveBoundaryConditions(model, bc), c);
+        T.assemble(u);
+        K[threads > 1] = T.matrix();
+      }
+      EXPECT_LE((K[0] - K[1]).norm(), 1e-13 * K[0].norm()) << static_cast<int>(f) << " " << static_cast<int>(c);
+      EXPECT_EQ(K[0].nonZeros(), K[1].nonZeros());
+    }
+}

@@ -14,7 +14,7 @@ struct SurfaceQuery {
   /// outward unit normal there (angle-weighted pseudo-normal at edges/vertices); for a
   /// smoothed surface the gradient of signedDistance (|normal| ≈ 1)
   Eigen::Vector3d normal;
-  double signedDistance = 0;  ///< |x − closest|, positive outside the surface (penetration), negative inside
+  double signedDistance = 0;  ///< |x − closest| (a smoothed surface: φ(x) − level), positive outside the surface (penetration), negative inside
 };
 
 /// Per-point state for repeated queries of a slowly moving point (one per contact node).
@@ -24,7 +24,7 @@ struct SurfaceQuery {
 struct SurfaceQueryCache {
   Eigen::Vector3d centre = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double reach = -1;                ///< mm; < 0: empty (refresh at the next query)
-  double centreDistance = 0;        ///< signed distance at `centre`, mm
+  double centreDistance = 0;        ///< signed distance at `centre` (a lower bound of its size: points within it are on its side), mm
   std::vector<int> triangles;       ///< ids of the candidate triangles (implementation-defined)
 
   /// True when x is certainly strictly inside: within the clearance ball of an inside centre.

@@ -29,6 +29,8 @@ void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X) {
 int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
                    Eigen::Matrix3Xd& du, int threads) {
   if (!contact.surface) return 0;
+  if (!contact.levels.empty() && contact.levels.size() != contact.nodes.size())
+    throw std::invalid_argument("enforceContact: contact.levels must be empty or hold one level per contact node");
   int corrected = 0;
   const int n = static_cast<int>(contact.nodes.size());
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(+ : corrected)
@@ -44,6 +46,8 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
                    Eigen::Matrix3Xd& du, int threads, std::vector<SurfaceQueryCache>& caches) {
   if (!contact.surface) return 0;
   if (caches.size() != contact.nodes.size()) throw std::logic_error("enforceContact: one cache per contact node");
+  if (!contact.levels.empty() && contact.levels.size() != contact.nodes.size())
+    throw std::invalid_argument("enforceContact: contact.levels must be empty or hold one level per contact node");
   int corrected = 0;
   const int n = static_cast<int>(contact.nodes.size());
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(+ : corrected)

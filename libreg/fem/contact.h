@@ -38,7 +38,8 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
 
 /// The same, with one query cache per contact node (caches.size() == contact.nodes.size(),
 /// kept between calls): nodes provably inside skip the query, the others search only the
-/// triangles near them (RigidSurface::queryCached). Identical results, far fewer tree queries.
+/// triangles near them (RigidSurface::queryCached; with levels, queryLevelCached: a smoothed
+/// surface uses the cache for its clearance test only). Identical results, far fewer queries.
 int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
                    Eigen::Matrix3Xd& du, int threads, std::vector<SurfaceQueryCache>& caches);
 

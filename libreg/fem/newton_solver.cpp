@@ -5,6 +5,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <stdexcept>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -287,6 +288,8 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
   // re-detected between them, together with the multiplier updates.
   const ContactConstraint& contact = opt.contact;
   const int nc = contact.surface ? static_cast<int>(contact.nodes.size()) : 0;
+  if (!contact.levels.empty() && contact.levels.size() != contact.nodes.size())
+    throw std::invalid_argument("solveNewton: contact.levels must be empty or hold one level per contact node");
   std::vector<double> mult(static_cast<std::size_t>(nc), 0.0);  // λ_i, µN
   std::vector<char> active(static_cast<std::size_t>(nc), 0);
   const double kPenalty = opt.contactPenalty * modulus * hTypical;  // µN/mm
@@ -564,12 +567,12 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
         const SurfaceQuery q = query(k, u);
         if (q.signedDistance <= opt.contactTolerance) continue;
         const SurfaceQuery q0 = query(k, uStart);
-        ok = active[k] || q0.normal.dot(u.col(i) - uStart.col(i)) + q0.signedDistance <= 0.5 * hTypical;
+        ok = q0.normal.dot(u.col(i) - uStart.col(i)) + q0.signedDistance <= 0.5 * hTypical;
         if (!ok) why = "the predictor carries a contact node half an element deep";
         u.col(i) = q.closest - X0.col(i);
+        if (!active[k]) precondCurrent = false;  // P was factored without this node's penalty block
         active[k] = 1;
         projected = true;
-        precondCurrent = false;  // P was factored without this node's penalty block
       }
       if (ok && projected) {
         chk = force(u, f);

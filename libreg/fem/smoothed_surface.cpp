@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.h"
@@ -85,8 +86,15 @@ SmoothedSurface::SmoothedSurface(const RigidSurface& exact, const Eigen::Vector3
 }
 
 double SmoothedSurface::evaluate(const Eigen::Vector3d& x, Eigen::Vector3d& gradient, Eigen::Matrix3d* hessian) const {
+  if (!x.allFinite()) {  // a diverged trial state: NaN out, never an index from it
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    gradient.setConstant(nan);
+    if (hessian) hessian->setConstant(nan);
+    return nan;
+  }
   // Cell (i, j, k) with 1 ≤ i ≤ n − 3 so that nodes i−1 … i+2 exist; beyond the grid, φ grows
-  // by the distance to it (no point of a contact scene gets there: the grid holds the band).
+  // by the distance to it (no point of a contact scene gets there: the grid holds the band;
+  // there the derivatives are only approximate: the clamped axes keep the spline's).
   Eigen::Vector3d u = (x - origin_) / s_;
   Eigen::Vector3d uc;
   int idx[3];
@@ -147,18 +155,32 @@ SurfaceQuery SmoothedSurface::queryLevel(const Eigen::Vector3d& x, double level)
   // toward x, until the tangential part of x − y vanishes.
   Eigen::Vector3d y = x, g = q.normal;
   double r = q.signedDistance;
-  for (int outer = 0; outer < 20; ++outer) {
-    for (int it = 0; it < 8 && std::abs(r) > 1e-12 * s_; ++it) {
+  // Newton steps onto the level set, each at most a spacing long (where |∇φ| is small a full
+  // step could jump to another sheet of it); false where φ is flat (the clamped far field).
+  auto ontoLevel = [&] {
+    for (int it = 0; it < 16 && std::abs(r) > 1e-12 * s_; ++it) {
       const double g2 = g.squaredNorm();
-      if (!(g2 > 1e-12)) break;  // flat φ (the clamped far field): no direction to project along
-      y -= (r / g2) * g;
+      if (!(g2 > 1e-12)) return false;
+      Eigen::Vector3d step = (r / g2) * g;
+      if (step.norm() > s_) step *= s_ / step.norm();
+      y -= step;
       r = evaluate(y, g) - level;
     }
+    return std::abs(r) <= 1e-9 * s_;
+  };
+  bool onLevel = ontoLevel();
+  for (int outer = 0; onLevel && outer < 20; ++outer) {
     const Eigen::Vector3d n = g.normalized(), d = x - y;
     const Eigen::Vector3d t = d - d.dot(n) * n;
     if (!(t.norm() > 1e-10 * s_)) break;
     y += t;
     r = evaluate(y, g) - level;
+    onLevel = ontoLevel();
+  }
+  // No level-set point found (flat φ or no convergence): the first-order estimate.
+  if (!onLevel && x.allFinite()) {
+    const double g2 = q.normal.squaredNorm();
+    y = g2 > 1e-12 ? Eigen::Vector3d(x - (q.signedDistance / g2) * q.normal) : x;
   }
   q.closest = y;
   return q;

@@ -22,7 +22,7 @@ namespace brainshift {
 struct SmoothedSurfaceOptions {
   double spacing = 2.0;  ///< mm: grid spacing s (the rounding length is ~2s)
   /// mm: |d| is sampled exactly up to this distance from the surface and clamped beyond it
-  /// (φ is then exact to the B-spline where |d| < band − 2√3 s); ≥ 4s; 0: 5s.
+  /// (φ is then exact to the B-spline where |d| < band − 2√3 s); ≥ 4s; ≤ 0: 5s.
   double band = 0;
   int threads = 0;  ///< sampling threads (0: OpenMP's default)
 };
@@ -61,7 +61,7 @@ class SmoothedSurface final : public RigidSurface {
   Eigen::Array3i n_;        // nodes per axis
   std::vector<double> d_;   // samples (mm), x fastest
   int exactSamples_ = 0;
-  double lipschitz_ = 1;  // bound of |∇φ| (the B-spline of a 1-Lipschitz function is 1-Lipschitz; kept with margin)
+  double lipschitz_ = 1;  // bound of |∇φ| (√3: see the constructor)
 };
 
 }  // namespace brainshift

@@ -66,9 +66,11 @@ TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& d
   K_.resize(nFree_, nFree_);
   K_.setFromTriplets(trip.begin(), trip.end());
   K_.makeCompressed();
-  // Parallel assembly (linear tets): the schedule's private elements of part t touch only
-  // nodes no other part touches, so they write only K's columns of those nodes. A slot whose
-  // whole patch lies in one part's nodes is that part's too; the rest is added serially.
+  // Parallel assembly (linear tets): the nodes of part t's private elements are t's alone
+  // among the private elements, and an entry (r, c) lives in column min(r, c): so part t's
+  // private elements write only columns of t's nodes. A slot whose whole patch lies in one
+  // part's nodes is that part's too. The slots across parts are split by column range; the
+  // interface elements (which touch several parts' nodes) are added serially afterwards.
   parts_ = d.quadratic() ? 1 : std::max(1, d.schedule.threads);
   partSlots_.assign(static_cast<std::size_t>(parts_), {});
   serialSlots_.clear();

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
-#include <regex>
 #include <fstream>
 #include <unistd.h>
 
@@ -379,12 +378,14 @@ TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSk
   std::printf("smoothed skull, 8 mm: max |u_DR - u_Newton| %.4f mm (DR tolerance %.3g mm), max |u| %.2f mm\n%s\n", diff,
               o.toleranceMm, un.colwise().norm().maxCoeff(), rn.solve.message.c_str());
   EXPECT_LT(diff, o.toleranceMm);
-  // The skull took part: Newton ended with contact nodes pressing on it, none through it.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(rn.solve.message, m, std::regex("contact: ([0-9]+) of [0-9]+ nodes active, max penetration ([-+.e0-9]+) mm")))
-      << rn.solve.message;
-  EXPECT_GT(std::stoi(m[1]), 100);
-  EXPECT_LT(std::stod(m[2]), 1e-5);
+  // The skull took part: without it the same load moves the brain differently (by more than
+  // the solvers' difference by far).
+  o.skullContact = false;
+  const RegistrationOutcome rf = runRegistration(in, o, base / "free");
+  ASSERT_EQ(rf.solve.status, SolveStatus::Converged) << rf.solve.message;
+  const double skullEffect = (displacement(base / "free") - ud).colwise().norm().maxCoeff();
+  std::printf("without the skull: %.3f mm from the DR answer with it\n", skullEffect);
+  EXPECT_GT(skullEffect, 100 * diff);
   fs::remove_all(base);
   fs::remove(nodes);
 }

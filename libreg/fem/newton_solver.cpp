@@ -5,7 +5,6 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <stdexcept>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "fem/tangent_stiffness.h"
@@ -480,8 +480,8 @@ SolveReport solveNewton(const FeModel& model, const BoundaryConditions& bc, Eige
     for (int k = 0; k < nc; ++k) {
       const SurfaceQuery q = query(k, x);
       penetration = std::max(penetration, q.signedDistance);
-      if (active[k]) separation = std::max(separation, -q.signedDistance);
       if (active[k]) {
+        separation = std::max(separation, -q.signedDistance);
         p[k] = contactPressure(k, q);
         if (p[k] < 0) {
           active[k] = 0;

@@ -63,8 +63,7 @@ SmoothedSurface::SmoothedSurface(const RigidSurface& exact, const Eigen::Vector3
     const int i = static_cast<int>(m % nc[0]), j = static_cast<int>((m / nc[0]) % nc[1]), k = static_cast<int>(m / (static_cast<long>(nc[0]) * nc[1]));
     coarse[m] = exact.query(node(std::min(C * i, n_[0] - 1), std::min(C * j, n_[1] - 1), std::min(C * k, n_[2] - 1))).signedDistance;
   }
-  int queries = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : queries) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
   for (long m = 0; m < total; ++m) {
     const int i = static_cast<int>(m % n_[0]), j = static_cast<int>((m / n_[0]) % n_[1]), k = static_cast<int>(m / (static_cast<long>(n_[0]) * n_[1]));
     const int ci = coarseIndex(i, 0), cj = coarseIndex(j, 1), ck = coarseIndex(k, 2);
@@ -76,11 +75,9 @@ SmoothedSurface::SmoothedSurface(const RigidSurface& exact, const Eigen::Vector3
       d = dc > 0 ? band : -band;
     } else {
       d = std::clamp(exact.query(x).signedDistance, -band, band);
-      ++queries;
     }
     d_[static_cast<std::size_t>(m)] = d;
   }
-  exactSamples_ = queries + static_cast<int>(ncTotal);
   // Each component of ∇φ is a convex combination of forward differences (≤ 1 in size): |∇φ| ≤ √3.
   lipschitz_ = std::sqrt(3.0);
 }

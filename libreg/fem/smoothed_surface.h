@@ -52,15 +52,11 @@ class SmoothedSurface final : public RigidSurface {
   /// bound of φ allows to reach its level is skipped by SurfaceQueryCache::provablyInside.
   SurfaceQuery queryLevelCached(const Eigen::Vector3d& x, double level, SurfaceQueryCache& cache) const override;
 
-  int gridPoints() const { return static_cast<int>(d_.size()); }  ///< samples stored
-  int exactSamples() const { return exactSamples_; }              ///< of them, closest-point queries made
-
  private:
   Eigen::Vector3d origin_;  // grid node (0,0,0), mm
   double s_ = 1;            // spacing, mm
   Eigen::Array3i n_;        // nodes per axis
   std::vector<double> d_;   // samples (mm), x fastest
-  int exactSamples_ = 0;
   double lipschitz_ = 1;  // bound of |∇φ| (√3: see the constructor)
 };
 

@@ -73,24 +73,22 @@ TangentStiffness::TangentStiffness(const FeModel& model, const DofConstraints& d
   // interface elements (which touch several parts' nodes) are added serially afterwards.
   parts_ = d.quadratic() ? 1 : std::max(1, d.schedule.threads);
   partSlots_.assign(static_cast<std::size_t>(parts_), {});
-  serialSlots_.clear();
+  crossSlots_.clear();
   if (!d.quadratic() && d.formulation == TetFormulation::NodalAveragedPressure) {
-    std::vector<int> owner(static_cast<std::size_t>(N), -1);
+    // owner[n]: the part whose private elements hold node n (−1: interface elements only)
+    std::vector<int> owner(static_cast<std::size_t>(N), parts_ > 1 ? -1 : 0);
     if (parts_ > 1)
       for (int t = 0; t < parts_; ++t)
         for (const auto& r : d.schedule.privateRanges[t])
           for (int k = r.begin; k < r.end; ++k)
             for (int c = 0; c < 4; ++c) owner[d.lin.node[c][k]] = t;
     for (int sl = 0; sl < d.slotCount; ++sl) {
-      int part = parts_ > 1 ? -2 : 0;  // −2: not yet seen
-      for (int q = d.slotStart[sl]; q < d.slotStart[sl + 1] && part != -1; ++q)
-        for (int c = 0; c < 4; ++c) {
-          const int o = owner[d.lin.node[c][d.slotElement[q]]];
-          if (parts_ == 1) continue;
-          part = (part == -2 || part == o) && o >= 0 ? o : -1;
-        }
-      if (part >= 0) partSlots_[part].push_back(sl);
-      else serialSlots_.push_back(sl);
+      const int part = owner[d.lin.node[0][d.slotElement[d.slotStart[sl]]]];
+      bool one = part >= 0;
+      for (int q = d.slotStart[sl]; one && q < d.slotStart[sl + 1]; ++q)
+        for (int c = 0; c < 4; ++c) one = one && owner[d.lin.node[c][d.slotElement[q]]] == part;
+      if (one) partSlots_[part].push_back(sl);
+      else crossSlots_.push_back(sl);
     }
   }
 }
@@ -209,7 +207,7 @@ void TangentStiffness::assemble(const Eigen::Matrix3Xd& u) {
       if (slots) {
         const int t = omp_get_thread_num(), n = omp_get_num_threads();
         const int c0 = static_cast<int>(static_cast<long>(nFree_) * t / n), c1 = static_cast<int>(static_cast<long>(nFree_) * (t + 1) / n);
-        for (int s : serialSlots_) slot(s, v, merged, c0, c1);
+        for (int s : crossSlots_) slot(s, v, merged, c0, c1);
       }
     }
     if (nt > 1)

@@ -50,7 +50,7 @@ class TangentStiffness {
   Eigen::SparseMatrix<double> K_;
   int parts_ = 1;                             // parallel parts (the element schedule's)
   std::vector<std::vector<int>> partSlots_;   // averaged pressure: slots whose patch is one part's
-  std::vector<int> serialSlots_;              // the other slots
+  std::vector<int> crossSlots_;               // the other slots (split between threads by column)
 };
 
 }  // namespace brainshift

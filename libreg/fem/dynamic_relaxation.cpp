@@ -194,6 +194,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   rep.timings.push_back({"setup", since(tStart)});
 
   double num = 0, den = 0;       // Rayleigh-quotient accumulators
+  bool lminEstimated = false;     // lmin holds a Rayleigh-quotient estimate (not the guess)
   int window = 0, below = 0, growth = 0;
   // max|Δu| of the last estimateInterval + 1 steps after the ramp (ring buffer)
   const int Wn = std::max(1, opt.estimateInterval);
@@ -244,6 +245,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     };
     auto replay = [&] {  // from the checkpoint, with the iteration's memory cleared
       lmin = lminGuess * lmax;
+      lminEstimated = false;
       hb = heavyBall(lmax, lmin, opt.timeStepScale);
       u = checkpoint;
       n = checkpointStep - 1;  // replay the load ramp from there
@@ -348,7 +350,10 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       den += rden;
       if (++window >= opt.estimateInterval) {
         if (den > 0 && num > 0 && std::isfinite(num / den)) {
-          lmin = std::clamp(num / den, 1e-12, 0.25 * lmax);
+          // Each quotient bounds λmin (of the current linearisation) from above: keep the smallest.
+          const double estimate = std::clamp(num / den, 1e-12, 0.25 * lmax);
+          lmin = lminEstimated ? std::min(lmin, estimate) : estimate;
+          lminEstimated = true;
           hb = heavyBall(lmax, lmin, opt.timeStepScale);
         }
         num = den = 0;

@@ -69,7 +69,9 @@ struct DynamicRelaxationOptions {
 /// re-evaluated only for tets whose F moved by more than 0.03 since); should the iteration
 /// still go unstable (or invert an element, or go non-finite) it restarts from the last
 /// checkpoint with λmax doubled, up to the rigorous bound. λmin is re-estimated from the Rayleigh
-/// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed
+/// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps, keeping the smallest
+/// (each one bounds λmin from above): with skull contact the windows' quotients scatter 4-fold, and following
+/// each one stopped the default registration with a 0.04 mm error at tolerance 0.01 mm. Prescribed
 /// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay; an
 /// element inverted on the automatic ramp starts the solve over with a ramp 5× slower per
 /// step and 4× longer in periods (once; the message says so).

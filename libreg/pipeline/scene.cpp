@@ -1,6 +1,7 @@
 #include "pipeline/scene.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -129,6 +130,14 @@ SceneBoundaryCondition parseCondition(const nlohmann::json& j, const std::string
       c.file = existingFile(o, "surface_file", base);
     } else if (o.string("surface") != "mesh_exterior") {
       o.fail("surface", "the only built-in surface is \"mesh_exterior\" (the preop outline of the mesh)");
+    }
+    const std::string model = o.string("surface_model", "faceted");
+    if (model != "faceted" && model != "smoothed") o.fail("surface_model", "'faceted' or 'smoothed', not '" + model + "'");
+    c.smoothed = model == "smoothed";
+    if (o.has("spacing_mm")) {
+      if (!c.smoothed) o.fail("spacing_mm", "only with \"surface_model\": \"smoothed\"");
+      c.spacingMm = o.number("spacing_mm");
+      if (!(c.spacingMm > 0) || !std::isfinite(c.spacingMm)) o.fail("spacing_mm", "must be > 0");
     }
   } else {
     o.fail("type", "unknown boundary condition '" + type +
@@ -465,14 +474,18 @@ SceneLoads resolveScene(const Scene& scene, const TetMesh& mesh) {
       case T::Contact: {
         const NodeSet n = resolveSelector(c.nodes, mesh);
         const bool exterior = c.file.empty();
-        if (L.hasContact && (exterior != L.contactMeshExterior || L.contactSurface != c.file))
-          throw InputError(c.where + ": only one rigid contact surface per scene");
+        if (L.hasContact && (exterior != L.contactMeshExterior || L.contactSurface != c.file ||
+                             c.smoothed != L.contactSmoothed || (c.smoothed && c.spacingMm != L.contactSpacingMm)))
+          throw InputError(c.where + ": only one rigid contact surface per scene (same file, surface_model and spacing_mm)");
         L.hasContact = true;
         L.contactMeshExterior = exterior;
         L.contactSurface = c.file;
+        L.contactSmoothed = c.smoothed;
+        L.contactSpacingMm = c.spacingMm;
         L.contactNodes = uniteNodes(L.contactNodes, n);
         line << c.where << ": frictionless contact of " << n.size() << " nodes with "
              << (exterior ? std::string("the mesh exterior (preop outline)") : c.file.string());
+        if (c.smoothed) line << ", smoothed (B-spline of its distance, spacing " << c.spacingMm << " mm)";
         break;
       }
     }

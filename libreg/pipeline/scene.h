@@ -51,6 +51,8 @@ struct SceneBoundaryCondition {
   double pressure = 0;                     ///< Pressure, Pa (positive pushes into the solid)
   int surfaceA = 0, surfaceB = 0;          ///< Pressure: facets between these labels
   std::filesystem::path file;              ///< DisplacementFile: `id ux uy uz` lines; Contact: rigid surface (.vtp/.vtk/.stl), empty = mesh exterior
+  bool smoothed = false;                   ///< Contact: the surface as the C² B-spline of its distance (SmoothedSurface), for Newton
+  double spacingMm = 1.0;                  ///< Contact, smoothed: grid spacing of that B-spline, mm
   std::string where;                       ///< scene key path, for error messages
 };
 
@@ -115,6 +117,8 @@ struct SceneLoads {
   NodeSet contactNodes;                     ///< nodes kept inside the rigid surface (free nodes only)
   std::filesystem::path contactSurface;     ///< rigid surface file, when not the mesh exterior
   bool contactMeshExterior = false;         ///< the rigid surface is the mesh's own exterior (preop outline)
+  bool contactSmoothed = false;             ///< the rigid surface is smoothed (C² B-spline of its distance)
+  double contactSpacingMm = 1.0;            ///< its grid spacing, mm
   std::vector<std::string> summary;         ///< one line per condition: what it selected
 };
 

@@ -13,6 +13,7 @@
 #include "fem/explicit_dynamics.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
+#include "fem/smoothed_surface.h"
 #include "fem/surface_load.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
@@ -73,8 +74,8 @@ Table historyTable(const std::vector<ExplicitSample>& h) {
 
 }  // namespace
 
-ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc, const RigidSurface* skull,
-                                             const std::vector<int>& contactNodes, bool verbose) {
+ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc,
+                                             const ContactConstraint& contact, bool verbose) {
   const SceneSolver& v = scene.solver;
   ExplicitDynamicsOptions o;
   o.endTime = v.durationS;
@@ -95,9 +96,41 @@ ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryC
   if (v.maxIterations > 0) o.maxSteps = v.maxIterations;
   o.history.enabled = true;
   o.history.interval = v.historyIntervalS > 0 ? v.historyIntervalS : v.durationS / 1000;
-  o.contact = {skull, contactNodes, {}};
+  o.contact = contact;
   o.verbose = verbose;
   return o;
+}
+
+std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMesh& mesh, int threads,
+                                           ContactConstraint& contact) {
+  contact = {};
+  if (!loads.hasContact) return nullptr;
+  const TriangleSurface triangles = loads.contactMeshExterior ? exteriorSurface(mesh) : readSurface(loads.contactSurface);
+  std::unique_ptr<RigidSurface> surface = makeRigidSurface(triangles);
+  contact.nodes = loads.contactNodes;
+  if (!loads.contactSmoothed) {
+    contact.surface = surface.get();
+    return surface;
+  }
+  // The grid covers where the nodes can go — the mesh's box grown by a fifth of its extent
+  // on every side — within the surface's box (beyond it φ is outside anyway).
+  const Eigen::Vector3d meshLo = mesh.X.rowwise().minCoeff(), meshHi = mesh.X.rowwise().maxCoeff();
+  const double grow = 0.2 * (meshHi - meshLo).maxCoeff();
+  const Eigen::Vector3d lo = (meshLo.array() - grow).max(triangles.V.rowwise().minCoeff().array());
+  const Eigen::Vector3d hi = (meshHi.array() + grow).min(triangles.V.rowwise().maxCoeff().array());
+  if (!(hi.array() > lo.array()).all())
+    throw InputError("contact surface " + loads.contactSurface.string() + " does not overlap the mesh");
+  SmoothedSurfaceOptions so;
+  so.spacing = loads.contactSpacingMm;
+  so.threads = threads;
+  auto smoothed = std::make_unique<SmoothedSurface>(*surface, lo, hi, so);
+  contact.surface = smoothed.get();
+  setRestLevels(contact, mesh.X);
+  // A node inside a separate surface may move out to it (level 0); one on or beyond it
+  // starts at its own level instead of being pushed in at the first step.
+  if (!loads.contactMeshExterior)
+    for (double& level : contact.levels) level = std::max(level, 0.0);
+  return smoothed;
 }
 
 TetFormulation sceneFormulation(const Scene& scene) {
@@ -139,10 +172,8 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   t = Clock::now();
   const SceneLoads loads = resolveScene(scene, mesh);
   rep.conditions = loads.summary;
-  std::unique_ptr<RigidSurface> skull;
-  if (loads.hasContact) {
-    skull = makeRigidSurface(loads.contactMeshExterior ? exteriorSurface(mesh) : readSurface(loads.contactSurface));
-  }
+  ContactConstraint contact;
+  const std::unique_ptr<RigidSurface> skull = sceneContact(loads, mesh, scene.solver.threads, contact);
   FeModelOptions mo;
   mo.formulation = sceneFormulation(scene);
   mo.threads = scene.solver.threads;
@@ -160,7 +191,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     o.tolerance = scene.solver.toleranceMm;
     if (scene.solver.maxIterations > 0) o.maxIterations = scene.solver.maxIterations;
     o.verbose = verbose;
-    o.contact = {skull.get(), loads.contactNodes, {}};
+    o.contact = contact;
     rep.solve = solveDynamicRelaxation(model, bc, u, o);
   } else if (scene.solver.type == "newton") {
     NewtonOptions o;
@@ -170,10 +201,10 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     o.factorThreads = scene.solver.factorThreads;
     parseNewtonLinearSolver(scene.solver.linearSolver, o.linearSolver);  // validated by readScene
     o.verbose = verbose;
-    o.contact = {skull.get(), loads.contactNodes, {}};
+    o.contact = contact;
     rep.solve = solveNewton(model, bc, u, o);
   } else {
-    const ExplicitDynamicsOptions o = sceneExplicitOptions(scene, bc, skull.get(), loads.contactNodes, verbose);
+    const ExplicitDynamicsOptions o = sceneExplicitOptions(scene, bc, contact, verbose);
     const ExplicitDynamicsResult r = solveExplicitDynamics(model, bc, u, o);
     rep.solve = r.report;
     history = r.history;

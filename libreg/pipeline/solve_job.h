@@ -1,10 +1,12 @@
 #pragma once
 // `brainshift solve`: scene → mesh → FE model → static solve → result.vtu + solve.json.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "fem/boundary_conditions.h"
+#include "fem/contact.h"
 #include "fem/explicit_dynamics.h"
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
@@ -30,9 +32,16 @@ std::vector<RegionMaterial> sceneRegions(const Scene& scene);
 /// Resolved scene loads in the solvers' form (pressures become consistent nodal loads of `model`).
 BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeModel& model, const TetMesh& mesh);
 /// Explicit-dynamics options of scene.solver (end time, damping, ramp, mass scaling, history
-/// sampling), with contact on `contactNodes` when `skull` is not null.
-ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc, const RigidSurface* skull,
-                                             const std::vector<int>& contactNodes, bool verbose);
+/// sampling), with `contact` (none when contact.surface is null).
+ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc,
+                                             const ContactConstraint& contact, bool verbose);
+/// The scene's contact surface, smoothed when the condition asks for it (SmoothedSurface over
+/// the mesh's bounding box), null without contact; `contact` gets it with the contact nodes
+/// and, for a smoothed surface, their levels: the mesh exterior's nodes keep the level
+/// through their rest position (they lie on the faceted outline, the smoothed one passes
+/// near them), other nodes the surface itself or, if they start outside it, their own level.
+std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMesh& mesh, int threads,
+                                           ContactConstraint& contact);
 /// Element formulation named by scene.solver.element.
 TetFormulation sceneFormulation(const Scene& scene);
 

@@ -2,6 +2,11 @@
 // 1 mm away stops at the wall, slides freely along it, and the wall pushes only normally.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "fem/box_mesh.h"
@@ -10,6 +15,8 @@
 #include "fem/newton_solver.h"
 #include "fem/smoothed_surface.h"
 #include "mesh/rigid_surface_aabb.h"
+#include "pipeline/scene.h"
+#include "pipeline/solve_job.h"
 
 using namespace brainshift;
 
@@ -135,4 +142,85 @@ TEST(Contact, SmoothedSurfaceTurnsContinuouslyWhereTheFacetsNormalJumps) {
   const Eigen::Vector3d mid(10.2, 5, 5);
   EXPECT_LT((smooth.query(mid).normal - box->query(mid).normal).norm(), 1e-6);
   EXPECT_NEAR(smooth.query(mid).signedDistance, 0.2, 1e-6);
+}
+
+namespace {
+// A UV sphere of radius r about c as an untagged (LPS) legacy .vtk file.
+void writeSphereVtk(const std::filesystem::path& path, const Eigen::Vector3d& c, double r, int rings, int segments) {
+  std::ofstream f(path);
+  const int nv = 2 + (rings - 1) * segments;
+  f << "# vtk DataFile Version 3.0\nsphere\nASCII\nDATASET POLYDATA\nPOINTS " << nv << " double\n";
+  f.precision(17);
+  f << c.x() << ' ' << c.y() << ' ' << c.z() + r << '\n';
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+      f << c.x() + r * std::sin(th) * std::cos(ph) << ' ' << c.y() + r * std::sin(th) * std::sin(ph) << ' '
+        << c.z() + r * std::cos(th) << '\n';
+    }
+  f << c.x() << ' ' << c.y() << ' ' << c.z() - r << '\n';
+  const int nt = 2 * segments * (rings - 1);
+  f << "POLYGONS " << nt << ' ' << 4 * nt << '\n';
+  auto v = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };  // ring i = 1 … rings − 1
+  for (int j = 0; j < segments; ++j) f << "3 0 " << v(1, j + 1) << ' ' << v(1, j) << '\n';
+  for (int i = 1; i < rings - 1; ++i)
+    for (int j = 0; j < segments; ++j) {
+      f << "3 " << v(i, j) << ' ' << v(i, j + 1) << ' ' << v(i + 1, j + 1) << '\n';
+      f << "3 " << v(i, j) << ' ' << v(i + 1, j + 1) << ' ' << v(i + 1, j) << '\n';
+    }
+  for (int j = 0; j < segments; ++j) f << "3 " << nv - 1 << ' ' << v(rings - 1, j) << ' ' << v(rings - 1, j + 1) << '\n';
+}
+}  // namespace
+
+// A scene's contact with "surface_model": "smoothed" (sceneContact): the wall scene's block
+// pushed 3 mm into a rigid sphere (radius 30 mm, 1 mm beyond the x = 10 face's centre, the
+// face's corners 0.15 mm inside it), given as a faceted surface file. Newton converges on
+// the smoothed sphere and gives DR's answer there; the contact nodes end on or inside the
+// true sphere to within the smoothing's bias (s²/3R = 0.011 mm) and Newton's tolerance.
+TEST(Contact, SceneSmoothedSphereNewtonMatchesDynamicRelaxation) {
+  const WallScene w;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("brainshift_sphere_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const Eigen::Vector3d c(-19, 5, 5);
+  const double R = 30;
+  writeSphereVtk(dir / "sphere.vtk", c, R, 90, 180);
+  SceneLoads loads;
+  loads.hasContact = true;
+  loads.contactNodes = w.face;
+  loads.contactSurface = dir / "sphere.vtk";
+  loads.contactSmoothed = true;
+  loads.contactSpacingMm = 1.0;
+  ContactConstraint contact;
+  const std::unique_ptr<RigidSurface> surface = sceneContact(loads, w.mesh, 0, contact);
+  std::filesystem::remove_all(dir);
+  ASSERT_NE(surface, nullptr);
+  ASSERT_EQ(contact.levels.size(), w.face.size());
+  for (double level : contact.levels) EXPECT_EQ(level, 0.0);  // every face node starts inside the sphere
+
+  DynamicRelaxationOptions o;
+  o.tolerance = 1e-4;
+  o.contact = contact;
+  Eigen::Matrix3Xd ud, un;
+  const SolveReport rd = solveDynamicRelaxation(w.model, w.bc, ud, o);
+  ASSERT_EQ(rd.status, SolveStatus::Converged) << rd.message;
+  NewtonOptions no;
+  no.contact = contact;
+  const SolveReport rn = solveNewton(w.model, w.bc, un, no);
+  ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
+  const double diff = (un - ud).colwise().norm().maxCoeff();
+  // The approximating B-spline of the distance to a sphere of radius R sits s²/3R inside it
+  // (tests/fem/test_smoothed_surface.cpp); the faceted sphere is up to R(1 − cos 1.42°) =
+  // 0.0092 mm further in (its triangles' circumradius subtends 1.42°). On the faceted surface
+  // the nodes would sit up to `bias` above the upper bound.
+  const double bias = loads.contactSpacingMm * loads.contactSpacingMm / (3 * R);
+  double lo = 1e9, hi = -1e9;
+  for (int i : w.face) {
+    const double gap = (w.mesh.X.col(i) + un.col(i) - c).norm() - (R - bias);
+    lo = std::min(lo, gap), hi = std::max(hi, gap);
+  }
+  std::printf("sphere: Newton vs DR %.2e mm; contact nodes at R - s^2/3R %+.4f ... %+.4f mm\n%s\n", diff, lo, hi,
+              rn.message.c_str());
+  EXPECT_LT(diff, 10 * o.tolerance);
+  EXPECT_GT(lo, -0.0092) << "a face node is not pressed onto the sphere";
+  EXPECT_LT(hi, 0.001 + no.contactTolerance) << "a face node is beyond the smoothed sphere";
 }

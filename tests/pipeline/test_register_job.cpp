@@ -333,16 +333,10 @@ TEST(RegisterJob, NewtonWithTheFacetedSkullIsRefusedNamingTheOptions) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// With the smoothed skull, Newton converges, and dynamic relaxation's answer is within its
-// requested tolerance of Newton's at every node (issue: "DR's actual error against the
-// Newton solution stays within its requested tolerance"), contact included: a 40 mm patch of
-// the top of the brain sinks 6 mm and the rest slides inside the outline.
-TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSkull) {
-  const fs::path base = fs::temp_directory_path() / ("brainshift_register_smoothed_skull_" + std::to_string(::getpid()));
-  fs::remove_all(base);
-  RegistrationOptions o = coarse();
-  o.figures = false;
-  o.skullSurface = SkullSurface::Smoothed;
+namespace {
+// Registration inputs where a 40 mm patch of the top of the brain sinks 6 mm (a node file
+// written to `nodes`) and the rest slides inside the outline.
+RegistrationInputs sinkingPatch(const RegistrationOptions& o, const fs::path& nodes) {
   ImageMeshOptions mo;
   mo.sizeMm = o.meshSizeMm;
   mo.labels = o.meshLabels;
@@ -354,16 +348,31 @@ TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSk
   std::vector<int> patch;
   for (int n : exterior)
     if (mesh.X(2, n) > zTop - 15 && (mesh.X.col(n) - centre).head<2>().norm() < 20) patch.push_back(n);
-  ASSERT_GE(patch.size(), 5u);
-  const fs::path nodes = base.string() + "_nodes.txt";
+  EXPECT_GE(patch.size(), 5u);
   writeNodeFile(nodes, patch, Eigen::Vector3d(0, 0, -6));
   RegistrationInputs in = inputs();
   in.evidence.nodeDisplacements = nodes;
-  auto displacement = [](const fs::path& dir) {
-    MeshFields f;
-    readMeshVtu(dir / "mesh_intraop.vtu", &f);
-    return Eigen::MatrixXd(pointField(f, "displacement", "mesh_intraop.vtu"));
-  };
+  return in;
+}
+
+Eigen::MatrixXd meshDisplacement(const fs::path& dir) {
+  MeshFields f;
+  readMeshVtu(dir / "mesh_intraop.vtu", &f);
+  return Eigen::MatrixXd(pointField(f, "displacement", "mesh_intraop.vtu"));
+}
+}  // namespace
+
+// With the smoothed skull, Newton converges, and dynamic relaxation's answer is within its
+// requested tolerance of Newton's at every node (issue: "DR's actual error against the
+// Newton solution stays within its requested tolerance"), contact included (sinkingPatch).
+TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSkull) {
+  const fs::path base = fs::temp_directory_path() / ("brainshift_register_smoothed_skull_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RegistrationOptions o = coarse();
+  o.figures = false;
+  o.skullSurface = SkullSurface::Smoothed;
+  const fs::path nodes = base.string() + "_nodes.txt";
+  const RegistrationInputs in = sinkingPatch(o, nodes);
   o.solver = RegistrationSolver::Newton;
   const RegistrationOutcome rn = runRegistration(in, o, base / "newton");
   ASSERT_EQ(rn.solve.status, SolveStatus::Converged) << rn.solve.message;
@@ -372,7 +381,7 @@ TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSk
   o.toleranceMm = 0.01;
   const RegistrationOutcome rd = runRegistration(in, o, base / "dr");
   ASSERT_EQ(rd.solve.status, SolveStatus::Converged) << rd.solve.message;
-  const Eigen::MatrixXd un = displacement(base / "newton"), ud = displacement(base / "dr");
+  const Eigen::MatrixXd un = meshDisplacement(base / "newton"), ud = meshDisplacement(base / "dr");
   ASSERT_EQ(un.cols(), ud.cols());
   const double diff = (un - ud).colwise().norm().maxCoeff();
   std::printf("smoothed skull, 8 mm: max |u_DR - u_Newton| %.4f mm (DR tolerance %.3g mm), max |u| %.2f mm\n%s\n", diff,
@@ -383,9 +392,34 @@ TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSk
   o.skullContact = false;
   const RegistrationOutcome rf = runRegistration(in, o, base / "free");
   ASSERT_EQ(rf.solve.status, SolveStatus::Converged) << rf.solve.message;
-  const double skullEffect = (displacement(base / "free") - ud).colwise().norm().maxCoeff();
+  const double skullEffect = (meshDisplacement(base / "free") - ud).colwise().norm().maxCoeff();
   std::printf("without the skull: %.3f mm from the DR answer with it\n", skullEffect);
   EXPECT_GT(skullEffect, 100 * diff);
+  fs::remove_all(base);
+  fs::remove(nodes);
+}
+
+// With the faceted skull (the default), where Newton does not converge, dynamic relaxation
+// at 0.01 mm is within that of its own answer at 1e-5 mm at every node. (The quotients
+// estimating λmin scatter with contact; following each one instead of keeping the smallest
+// stopped the default registration 0.04 mm from its converged answer.)
+TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceWithTheFacetedSkull) {
+  const fs::path base = fs::temp_directory_path() / ("brainshift_register_faceted_skull_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RegistrationOptions o = coarse();
+  o.figures = false;
+  const fs::path nodes = base.string() + "_nodes.txt";
+  const RegistrationInputs in = sinkingPatch(o, nodes);
+  o.toleranceMm = 1e-5;
+  const RegistrationOutcome ref = runRegistration(in, o, base / "ref");
+  ASSERT_EQ(ref.solve.status, SolveStatus::Converged) << ref.solve.message;
+  o.toleranceMm = 0.01;
+  const RegistrationOutcome r = runRegistration(in, o, base / "dr");
+  ASSERT_EQ(r.solve.status, SolveStatus::Converged) << r.solve.message;
+  const double diff = (meshDisplacement(base / "ref") - meshDisplacement(base / "dr")).colwise().norm().maxCoeff();
+  std::printf("faceted skull, 8 mm: max |u_DR(0.01) - u_DR(1e-5)| %.4f mm (%d and %d steps)\n", diff, r.solve.iterations,
+              ref.solve.iterations);
+  EXPECT_LT(diff, o.toleranceMm);
   fs::remove_all(base);
   fs::remove(nodes);
 }

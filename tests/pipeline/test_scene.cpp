@@ -149,6 +149,23 @@ TEST(Scene, BadInputNamesTheKey) {
   j = goodScene();
   j["materials"][0]["model"] = "jelly";
   expectError(j, "materials[0].model");
+  // contact surface model: smoothed with its spacing, or faceted (no spacing)
+  j = goodScene();
+  j["boundary_conditions"].push_back({{"type", "contact"}, {"nodes", "all"}, {"surface", "mesh_exterior"},
+                                      {"surface_model", "smoothed"}, {"spacing_mm", 0.5}});
+  {
+    const Scene sc = parse(j);
+    EXPECT_TRUE(sc.boundaryConditions.back().smoothed);
+    EXPECT_EQ(sc.boundaryConditions.back().spacingMm, 0.5);
+  }
+  j["boundary_conditions"][3]["surface_model"] = "nurbs";
+  expectError(j, "boundary_conditions[3].surface_model: 'faceted' or 'smoothed', not 'nurbs'");
+  j["boundary_conditions"][3]["surface_model"] = "smoothed";
+  j["boundary_conditions"][3]["spacing_mm"] = 0;
+  expectError(j, "boundary_conditions[3].spacing_mm: must be > 0");
+  j["boundary_conditions"][3]["surface_model"] = "faceted";
+  j["boundary_conditions"][3]["spacing_mm"] = 1;
+  expectError(j, "boundary_conditions[3].spacing_mm: only with \"surface_model\": \"smoothed\"");
   EXPECT_THROW(parseScene("{ not json", kDir / "scene.json"), InputError);
   EXPECT_THROW(readScene(kDir / "absent.json"), InputError);
 }

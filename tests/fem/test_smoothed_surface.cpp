@@ -122,6 +122,44 @@ TEST(SmoothedSurface, ClearanceTestNeverSkipsAPointOutside) {
   EXPECT_GT(skipped, 100);  // the test is not vacuous
 }
 
+// The same near a box's edges and corners, where the sampled distance has kinks (its
+// medial ridges inside, the rounded corners outside) and φ's gradient is not a unit vector.
+TEST(SmoothedSurface, ClearanceTestNeverSkipsAPointOutsideAtKinks) {
+  struct Box final : RigidSurface {  // exact signed distance of [0, 10]³
+    SurfaceQuery query(const Eigen::Vector3d& x) const override {
+      const Eigen::Vector3d q = (x - Eigen::Vector3d::Constant(5)).cwiseAbs() - Eigen::Vector3d::Constant(5);
+      SurfaceQuery out;
+      out.signedDistance = q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+      out.closest = x.cwiseMax(0.0).cwiseMin(10.0);  // (only signedDistance is sampled)
+      out.normal = Eigen::Vector3d::UnitX();
+      return out;
+    }
+  } box;
+  SmoothedSurfaceOptions o;
+  o.spacing = 0.5;
+  const SmoothedSurface phi(box, Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10), o);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> inward(-1.0, 3.0), step(-1.0, 1.0), pick(0, 1);
+  int skipped = 0;
+  for (int n = 0; n < 400; ++n) {
+    // around a random corner, or a random point of an edge
+    Eigen::Vector3d x;
+    for (int a = 0; a < 3; ++a) x[a] = pick(rng) < 0.5 ? inward(rng) : 10.0 - inward(rng);
+    if (n % 2) x[n % 3] = 10 * pick(rng);
+    for (double level : {-0.5, 0.0, 0.3}) {
+      SurfaceQueryCache cache;
+      phi.queryLevelCached(x, level, cache);
+      for (int k = 0; k < 10; ++k) {
+        const Eigen::Vector3d y = x + Eigen::Vector3d(step(rng), step(rng), step(rng));
+        if (!cache.provablyInside(y)) continue;
+        ++skipped;
+        EXPECT_LT(phi.queryLevel(y, level).signedDistance, 0) << "skipped a point outside at " << y.transpose();
+      }
+    }
+  }
+  EXPECT_GT(skipped, 100);  // the test is not vacuous
+}
+
 TEST(SmoothedSurface, BadOptionsAreNamed) {
   const Sphere s;
   SmoothedSurfaceOptions o;

@@ -1,5 +1,6 @@
 #include "fem/contact.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace brainshift {
@@ -24,6 +25,12 @@ void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X) {
   if (!contact.surface) return;
   for (std::size_t k = 0; k < contact.nodes.size(); ++k)
     contact.levels[k] = contact.surface->query(X.col(contact.nodes[k])).signedDistance;
+}
+
+void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X, const RigidSurface& exact) {
+  setRestLevels(contact, X);
+  for (std::size_t k = 0; k < contact.nodes.size(); ++k)
+    if (!(std::abs(exact.query(X.col(contact.nodes[k])).signedDistance) <= 1e-6)) contact.levels[k] = 0.0;
 }
 
 int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,

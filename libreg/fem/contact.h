@@ -29,6 +29,11 @@ inline SurfaceQuery contactQuery(const ContactConstraint& contact, int k, const 
 /// near the nodes of the faceted outline it rounds, not through them).
 void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X);
 
+/// The same for the nodes that lie on `exact` at rest (|signed distance| ≤ 1e-6 mm: the
+/// faceted surface contact.surface stands in for); every other node gets level 0, the
+/// surface itself (it may move out to it, or is pushed in if it starts outside).
+void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X, const RigidSurface& exact);
+
 /// For each contact node with x = X + u outside the surface (signed distance above its level):
 ///   Δu ← Δu + (c − x),  u ← c − X  (c the closest surface point: Δu is the step actually taken),
 ///   Δu ← Δu − max(0, Δu·n) n      (no outward momentum into the next step; n the unit normal).

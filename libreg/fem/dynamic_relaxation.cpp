@@ -23,6 +23,13 @@ Heavy heavyBall(double lmax, double lmin, double dtScale) {
   const double a = std::sqrt(lmax), b = std::sqrt(lmin);
   return {4.0 / ((a + b) * (a + b)) * dtScale * dtScale, ((a - b) / (a + b)) * ((a - b) / (a + b))};
 }
+// Spectral radius of the heavy-ball step on a mode of eigenvalue λ: the larger root
+// modulus of z² − (1 + β − αλ) z + β = 0 (√β when the roots are complex).
+double modeRate(const Heavy& hb, double lambda) {
+  const double t = 1 + hb.beta - hb.alpha * lambda, disc = t * t - 4 * hb.beta;
+  if (disc <= 0) return std::sqrt(hb.beta);
+  return 0.5 * (std::abs(t) + std::sqrt(disc));
+}
 
 Eigen::Vector3d centroid(const FeModel& m, int e) {
   const Eigen::VectorXi n = m.elementNodes(e);
@@ -194,7 +201,6 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   rep.timings.push_back({"setup", since(tStart)});
 
   double num = 0, den = 0;       // Rayleigh-quotient accumulators
-  bool lminEstimated = false;     // lmin holds a Rayleigh-quotient estimate (not the guess)
   int window = 0, below = 0, growth = 0;
   // max|Δu| of the last estimateInterval + 1 steps after the ramp (ring buffer)
   const int Wn = std::max(1, opt.estimateInterval);
@@ -245,7 +251,6 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     };
     auto replay = [&] {  // from the checkpoint, with the iteration's memory cleared
       lmin = lminGuess * lmax;
-      lminEstimated = false;
       hb = heavyBall(lmax, lmin, opt.timeStepScale);
       u = checkpoint;
       n = checkpointStep - 1;  // replay the load ramp from there
@@ -350,10 +355,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       den += rden;
       if (++window >= opt.estimateInterval) {
         if (den > 0 && num > 0 && std::isfinite(num / den)) {
-          // Each quotient bounds λmin (of the current linearisation) from above: keep the smallest.
-          const double estimate = std::clamp(num / den, 1e-12, 0.25 * lmax);
-          lmin = lminEstimated ? std::min(lmin, estimate) : estimate;
-          lminEstimated = true;
+          lmin = std::clamp(num / den, 1e-12, 0.25 * lmax);
           hb = heavyBall(lmax, lmin, opt.timeStepScale);
         }
         num = den = 0;
@@ -366,7 +368,10 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       } else if (relaxSteps > Wn) {
         const double old = history[relaxSteps % (Wn + 1)];  // max|Δu| Wn steps ago
         const double rateObs = old > 0 ? std::pow(maxDu / old, 1.0 / Wn) : 1.0;
-        const double rate = std::max(rateObs, std::sqrt(hb.beta));
+        // The slowest mode may not show in the increments yet (with skull contact the
+        // early quotients overestimate λmin up to 6×): bound its rate as if λmin were the
+        // smaller of the estimate and the quarter-wave guess, under the damping in use.
+        const double rate = std::max(rateObs, modeRate(hb, std::min(lmin, lminGuess * lmax)));
         err = rate < 1 ? rate / (1 - rate) * maxDu : INFINITY;
       }
       below = opt.safetyFactor * err < opt.tolerance ? below + 1 : 0;

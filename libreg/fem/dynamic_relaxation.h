@@ -76,7 +76,11 @@ struct DynamicRelaxationOptions {
 /// element inverted on the automatic ramp starts the solve over with a ramp 5× slower per
 /// step and 4× longer in periods (once; the message says so).
 /// Stop: safetyFactor·ρ/(1−ρ)·max|Δu| < tolerance for convergedSteps steps after the ramp,
-/// with ρ the larger of the observed decay rate of max|Δu| and the theoretical rate √β,
+/// with ρ the larger of the observed decay rate of max|Δu| and the iteration's rate on a mode
+/// of eigenvalue min(λmin estimate, quarter-wave guess (πh/4L)² λmax; h the median element
+/// size, L the model's largest extent) — the larger root modulus of
+/// z² − (1 + β − αλ) z + β, √β once the estimate is below the guess: a mode the increments
+/// do not show yet (an overestimated λmin leaves it overdamped and slow) is still bounded,
 /// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|).
 SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                                    const DynamicRelaxationOptions& options = {});

@@ -45,6 +45,10 @@ SmoothedSurface::SmoothedSurface(const RigidSurface& exact, const Eigen::Vector3
   // One extra node beyond the band on each side: the spline needs its 4×4×4 neighbours.
   const double margin = band + 2 * s_;
   origin_ = lo.array() - margin;
+  const double nodes = (hi - lo + Eigen::Vector3d::Constant(2 * margin)).prod() / (s_ * s_ * s_);
+  if (!(nodes < 2.5e8))  // 2 GB of samples
+    throw InputError("smoothed contact surface: spacing " + std::to_string(s_) + " mm gives a grid of " +
+                     std::to_string(nodes) + " nodes (at most 2.5e8): use a larger spacing");
   for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::ceil((hi[a] - lo[a] + 2 * margin) / s_)) + 1;
   const long total = static_cast<long>(n_[0]) * n_[1] * n_[2];
   d_.assign(static_cast<std::size_t>(total), 0.0);

@@ -119,17 +119,13 @@ std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMes
   const Eigen::Vector3d lo = (meshLo.array() - grow).max(triangles.V.rowwise().minCoeff().array());
   const Eigen::Vector3d hi = (meshHi.array() + grow).min(triangles.V.rowwise().maxCoeff().array());
   if (!(hi.array() > lo.array()).all())
-    throw InputError("contact surface " + loads.contactSurface.string() + " does not overlap the mesh");
+    throw InputError("boundary condition contact: surface_file " + loads.contactSurface.string() + " does not overlap the mesh");
   SmoothedSurfaceOptions so;
   so.spacing = loads.contactSpacingMm;
   so.threads = threads;
   auto smoothed = std::make_unique<SmoothedSurface>(*surface, lo, hi, so);
   contact.surface = smoothed.get();
-  setRestLevels(contact, mesh.X);
-  // A node inside a separate surface may move out to it (level 0); one on or beyond it
-  // starts at its own level instead of being pushed in at the first step.
-  if (!loads.contactMeshExterior)
-    for (double& level : contact.levels) level = std::max(level, 0.0);
+  setRestLevels(contact, mesh.X, *surface);
   return smoothed;
 }
 

@@ -35,11 +35,9 @@ BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeMode
 /// sampling), with `contact` (none when contact.surface is null).
 ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc,
                                              const ContactConstraint& contact, bool verbose);
-/// The scene's contact surface, smoothed when the condition asks for it (SmoothedSurface over
-/// the mesh's bounding box), null without contact; `contact` gets it with the contact nodes
-/// and, for a smoothed surface, their levels: the mesh exterior's nodes keep the level
-/// through their rest position (they lie on the faceted outline, the smoothed one passes
-/// near them), other nodes the surface itself or, if they start outside it, their own level.
+/// The scene's contact surface (null without contact), smoothed when the condition asks for
+/// it; `contact` gets it, the contact nodes and, smoothed, their levels (setRestLevels with
+/// the faceted surface: nodes on it keep their own level, the others meet the smoothed one).
 std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMesh& mesh, int threads,
                                            ContactConstraint& contact);
 /// Element formulation named by scene.solver.element.

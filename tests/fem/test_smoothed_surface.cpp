@@ -173,4 +173,12 @@ TEST(SmoothedSurface, BadOptionsAreNamed) {
   o.spacing = 1;
   o.band = 2;
   EXPECT_THROW(SmoothedSurface(s, Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), o), InputError);
+  o.band = 0;
+  o.spacing = 1e-3;  // a 200 mm box: 8e15 nodes, refused before allocating
+  try {
+    SmoothedSurface p(s, Eigen::Vector3d::Constant(-100), Eigen::Vector3d::Constant(100), o);
+    FAIL() << "a grid of 8e15 nodes accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("use a larger spacing"), std::string::npos) << e.what();
+  }
 }

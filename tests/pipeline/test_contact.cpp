@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -197,16 +198,16 @@ TEST(Contact, SceneSmoothedSphereNewtonMatchesDynamicRelaxation) {
   ASSERT_EQ(contact.levels.size(), w.face.size());
   for (double level : contact.levels) EXPECT_EQ(level, 0.0);  // every face node starts inside the sphere
 
-  DynamicRelaxationOptions o;
-  o.tolerance = 1e-4;
-  o.contact = contact;
   Eigen::Matrix3Xd ud, un;
-  const SolveReport rd = solveDynamicRelaxation(w.model, w.bc, ud, o);
-  ASSERT_EQ(rd.status, SolveStatus::Converged) << rd.message;
   NewtonOptions no;
   no.contact = contact;
   const SolveReport rn = solveNewton(w.model, w.bc, un, no);
   ASSERT_EQ(rn.status, SolveStatus::Converged) << rn.message;
+  DynamicRelaxationOptions o;
+  o.contact = contact;
+  o.tolerance = 1e-4;
+  const SolveReport rd = solveDynamicRelaxation(w.model, w.bc, ud, o);
+  ASSERT_EQ(rd.status, SolveStatus::Converged) << rd.message;
   const double diff = (un - ud).colwise().norm().maxCoeff();
   // The approximating B-spline of the distance to a sphere of radius R sits s²/3R inside it
   // (tests/fem/test_smoothed_surface.cpp); the faceted sphere is up to R(1 − cos 1.42°) =
@@ -220,7 +221,38 @@ TEST(Contact, SceneSmoothedSphereNewtonMatchesDynamicRelaxation) {
   }
   std::printf("sphere: Newton vs DR %.2e mm; contact nodes at R - s^2/3R %+.4f ... %+.4f mm\n%s\n", diff, lo, hi,
               rn.message.c_str());
-  EXPECT_LT(diff, 10 * o.tolerance);
+  EXPECT_LT(diff, o.tolerance);  // Newton's own error is ~1e-8 mm (its penetration and |δu|)
   EXPECT_GT(lo, -0.0092) << "a face node is not pressed onto the sphere";
   EXPECT_LT(hi, 0.001 + no.contactTolerance) << "a face node is beyond the smoothed sphere";
+}
+
+// Contact of every node with the mesh's own exterior, smoothed: the nodes on the outline
+// keep their rest level (φ there, the smoothing's offset from the facets), every interior
+// node gets level 0 — not its rest level, which would pin it in place (it could never move
+// towards the outline).
+TEST(Contact, SceneSmoothedMeshExteriorLevelsPinOnlyTheOutlineNodes) {
+  const WallScene w;
+  SceneLoads loads;
+  loads.hasContact = true;
+  loads.contactMeshExterior = true;
+  loads.contactSmoothed = true;
+  loads.contactSpacingMm = 0.5;
+  for (int i = 0; i < w.mesh.nodeCount(); ++i) loads.contactNodes.push_back(i);
+  ContactConstraint contact;
+  const std::unique_ptr<RigidSurface> surface = sceneContact(loads, w.mesh, 0, contact);
+  ASSERT_EQ(contact.levels.size(), loads.contactNodes.size());
+  int outline = 0, interior = 0;
+  for (std::size_t k = 0; k < contact.nodes.size(); ++k) {
+    const Eigen::Vector3d x = w.mesh.X.col(contact.nodes[k]);
+    const bool onOutline = (x.array() < 1e-9).any() || (x.array() > 10 - 1e-9).any();  // the box [0, 10]³
+    if (onOutline) {
+      ++outline;
+      EXPECT_EQ(contact.levels[k], surface->query(x).signedDistance) << "outline node " << contact.nodes[k];
+    } else {
+      ++interior;
+      EXPECT_EQ(contact.levels[k], 0.0) << "interior node " << contact.nodes[k] << " at " << x.transpose();
+    }
+  }
+  EXPECT_EQ(outline, 98);  // 5³ nodes, 3³ inside
+  EXPECT_EQ(interior, 27);
 }

@@ -69,9 +69,7 @@ struct DynamicRelaxationOptions {
 /// re-evaluated only for tets whose F moved by more than 0.03 since); should the iteration
 /// still go unstable (or invert an element, or go non-finite) it restarts from the last
 /// checkpoint with λmax doubled, up to the rigorous bound. λmin is re-estimated from the Rayleigh
-/// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps, keeping the smallest
-/// (each one bounds λmin from above): with skull contact the windows' quotients scatter 4-fold, and following
-/// each one stopped the default registration with a 0.04 mm error at tolerance 0.01 mm. Prescribed
+/// quotient Δuᵀ(f_int^n − f_int^(n−1)) / ΔuᵀMΔu over windows of steps. Prescribed
 /// displacements and loads follow s(t) = 10t³ − 15t⁴ + 6t⁵ over loadSteps, then stay; an
 /// element inverted on the automatic ramp starts the solve over with a ramp 5× slower per
 /// step and 4× longer in periods (once; the message says so).
@@ -79,8 +77,9 @@ struct DynamicRelaxationOptions {
 /// with ρ the larger of the observed decay rate of max|Δu| and the iteration's rate on a mode
 /// of eigenvalue min(λmin estimate, quarter-wave guess (πh/4L)² λmax; h the median element
 /// size, L the model's largest extent) — the larger root modulus of
-/// z² − (1 + β − αλ) z + β, √β once the estimate is below the guess: a mode the increments
-/// do not show yet (an overestimated λmin leaves it overdamped and slow) is still bounded,
+/// z² − (1 + β − αλ) z + β, √β once the estimate is below the guess. A mode the increments
+/// do not show yet is overdamped by an overestimated λmin, and slow; it is still bounded
+/// (with skull contact the first quotients after the ramp overestimate λmin up to 6×),
 /// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|).
 SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                                    const DynamicRelaxationOptions& options = {});

@@ -201,6 +201,20 @@ TEST(Scene, ResolveSelectsNodesAndCatchesConflicts) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("also fixed"), std::string::npos) << e.what();
   }
+  // Two contact conditions must name the same surface, surface_model and spacing: one rigid
+  // surface per scene.
+  j["boundary_conditions"][1]["nodes"] = {{"box", {{"min", {-0.1, -0.1, -0.1}}, {"max", {0.1, 1.1, 1.1}}}}};
+  j["boundary_conditions"].push_back({{"type", "contact"}, {"nodes", {{"label", 1}}}, {"surface", "mesh_exterior"}});
+  j["boundary_conditions"].push_back({{"type", "contact"}, {"nodes", {{"label", 4}}}, {"surface", "mesh_exterior"}});
+  EXPECT_TRUE(resolveScene(parse(j), mesh).hasContact);  // the same surface twice is one surface
+  j["boundary_conditions"][4]["surface_model"] = "smoothed";
+  try {
+    resolveScene(parse(j), mesh);
+    FAIL() << "a faceted and a smoothed contact surface accepted in one scene";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary_conditions[4]: only one rigid contact surface per scene"),
+              std::string::npos) << e.what();
+  }
   // A mesh label without material, and a material label absent from the mesh.
   auto k = goodScene();
   k["materials"] = nlohmann::json::parse(R"([{"labels": [1], "model": "bimodular"}])");

@@ -373,6 +373,7 @@ TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceOfNewtonWithTheSmoothedSk
   o.skullSurface = SkullSurface::Smoothed;
   const fs::path nodes = base.string() + "_nodes.txt";
   const RegistrationInputs in = sinkingPatch(o, nodes);
+  ASSERT_FALSE(HasFailure()) << "the patch has fewer than 5 nodes";
   o.solver = RegistrationSolver::Newton;
   const RegistrationOutcome rn = runRegistration(in, o, base / "newton");
   ASSERT_EQ(rn.solve.status, SolveStatus::Converged) << rn.solve.message;
@@ -410,6 +411,7 @@ TEST(RegisterJob, DynamicRelaxationIsWithinItsToleranceWithTheFacetedSkull) {
   o.figures = false;
   const fs::path nodes = base.string() + "_nodes.txt";
   const RegistrationInputs in = sinkingPatch(o, nodes);
+  ASSERT_FALSE(HasFailure()) << "the patch has fewer than 5 nodes";
   o.toleranceMm = 1e-5;
   const RegistrationOutcome ref = runRegistration(in, o, base / "ref");
   ASSERT_EQ(ref.solve.status, SolveStatus::Converged) << ref.solve.message;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <Eigen/Eigenvalues>
 #include <sstream>
 
 #include "fem/fe_model_data.h"
@@ -111,6 +112,41 @@ double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, 
   }
   return best;
 }
+
+// Contact-curvature mass floor: a contact node pressed with force p onto a surface whose
+// tangential curvature is κ gains the sliding stiffness p κ (Newton's p ∇²g), which the λmax
+// of M⁻¹K does not include. Where p κ / m_i exceeds the step's margin above the estimate,
+// (1 − 1/maxEigenSafety) λmax, that node's sliding mode is unstable: it flips across the
+// surface's crest every step, a bounded 2-cycle no back-off catches. Raises contactMass[i]
+// to 1.2 · p κ / (0.2 λmax) where the mass is below p κ / (0.2 λmax); f = f_int(u), s the
+// load factor. True when a mass was raised.
+bool raiseContactMasses(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& u,
+                        const Eigen::Matrix3Xd& f, const Eigen::Matrix3Xd& load, double s, double lmax, double h,
+                        const Eigen::VectorXd& mass, Eigen::VectorXd& contactMass) {
+  bool raised = false;
+  const double delta = 1e-2 * h;  // as Newton's curvature term: rounds a faceted normal's jumps
+  for (std::size_t k = 0; k < contact.nodes.size(); ++k) {
+    const int i = contact.nodes[k], kk = static_cast<int>(k);
+    const Eigen::Vector3d x = X.col(i) + u.col(i);
+    if (!x.allFinite()) continue;
+    const SurfaceQuery q = contactQuery(contact, kk, x);
+    if (q.signedDistance < -1e-3 * h || !(q.normal.norm() > 0)) continue;  // not touching
+    const Eigen::Vector3d n = q.normal.normalized();
+    const double p = (s * load.col(i) - f.col(i)).dot(n);  // pushed outward onto the surface
+    if (!(p > 0)) continue;
+    const double level = contact.levels.empty() ? 0.0 : contact.levels[k];
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+    const Eigen::Matrix3d H = P * contact.surface->gapHessian(x, level, delta) * P;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(0.5 * (H + H.transpose()), Eigen::EigenvaluesOnly);
+    const double need = p * std::max(0.0, es.eigenvalues().maxCoeff()) / (0.2 * lmax);
+    if (std::isfinite(need) && need > mass[i] && need > contactMass[i]) {
+      contactMass[i] = 1.2 * need;
+      raised = true;
+    }
+  }
+  return raised;
+}
 }  // namespace
 
 double smoothRamp(double t) {
@@ -145,9 +181,11 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   const Eigen::VectorXd massFloor = opt.stiffnessMasses ? stiffnessMassFloor(model, dofs, mass) : Eigen::VectorXd();
   const bool floored = massFloor.size() == mass.size();
   if (floored) mass = mass.cwiseMax(massFloor);
-  auto updateMasses = [&] {  // from the element densities rho, then the floor
+  Eigen::VectorXd contactMass = Eigen::VectorXd::Zero(N);  // raiseContactMasses' floor (0: none)
+  auto updateMasses = [&] {  // from the element densities rho, then the floors
     nodalMasses(elements, N, rho, mass);
     if (floored) mass = mass.cwiseMax(massFloor);
+    mass = mass.cwiseMax(contactMass);
   };
   double lmax = 1.0;  // λmax(M⁻¹K) ≤ 1 by construction; estimated below
   // Initial lowest-frequency guess: quarter wave over the model's extent L with elements
@@ -175,6 +213,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   for (int i = 0; i < N; ++i)
     for (int c = 0; c < 3; ++c) eigenVector(c, i) = ((i * 7 + c * 3) % 11) / 5.0 - 1.0;
   int backoffs = 0;
+  int contactMassRaises = 0;  // re-checks that raised a contact node's mass
   double lmaxEstimate = 1.0;
   auto estimateLambdaMax = [&](int iterations) {
     if (opt.maxEigenIterations <= 0 || backoffs > 0) return;  // after a back-off: trust only the bound
@@ -415,6 +454,17 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       checkpoint = u;
       checkpointStep = n + 1;
     }
+    // Contact pressure grows with the load, and a sliding 2-cycle barely changes u: checked
+    // at every interval, moved or not (pressures from this step's f_int, in fPrev now).
+    if (opt.contact.surface && interval > 0 && n > 0 && n % interval == 0) {
+      const auto t0 = Clock::now();
+      if (raiseContactMasses(opt.contact, model.referencePositions(), u, fPrev, dofs.load, sNow, lmax, h, mass, contactMass)) {
+        updateMasses();
+        invMass = mass.cwiseInverse();
+        ++contactMassRaises;
+      }
+      tCheck += since(t0);
+    }
     if (opt.progress && n % 50 == 0) {
       double done = 0.3 * std::min(1.0, static_cast<double>(n) / loadSteps);
       if (!ramping && std::isfinite(err) && err > 0) {
@@ -449,7 +499,9 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   std::ostringstream os;
   os << "dynamic relaxation: " << toString(status) << " after " << steps << " steps (" << loadSteps
      << " loading; lambda_max " << lmax << " of the bound, estimate " << lmaxEstimate << ", " << backoffs
-     << " back-offs" << (floored ? ", stiffness-scaled masses" : "") << "), error bound " << err << " mm, residual " << rep.residual << " uN";
+     << " back-offs" << (floored ? ", stiffness-scaled masses" : "")
+     << (contactMassRaises > 0 ? ", contact masses raised at " + std::to_string(contactMassRaises) + " re-checks" : "")
+     << "), error bound " << err << " mm, residual " << rep.residual << " uN";
   if (std::isfinite(relResidual)) os << " (relative " << relResidual << ")";  // checked only once the bound held
   os << ", min J " << rep.minJ;
   if (rep.invertedElement >= 0)

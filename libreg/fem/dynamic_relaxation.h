@@ -81,6 +81,10 @@ struct DynamicRelaxationOptions {
 /// do not show yet is overdamped by an overestimated λmin, and slow; it is still bounded
 /// (with skull contact the first quotients after the ramp overestimate λmin up to 6×),
 /// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|).
+/// With contact, a node pressed with force p onto a surface of tangential curvature κ gains
+/// the sliding stiffness p κ, which λmax(M⁻¹K) does not include: at every re-check interval
+/// its mass is raised to at least p κ / (0.2 λmax) (else it flips across a sharply rounded
+/// edge every step, a bounded 2-cycle).
 SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                                    const DynamicRelaxationOptions& options = {});
 

@@ -256,3 +256,41 @@ TEST(Contact, SceneSmoothedMeshExteriorLevelsPinOnlyTheOutlineNodes) {
   EXPECT_EQ(outline, 98);  // 5³ nodes, 3³ inside
   EXPECT_EQ(interior, 27);
 }
+
+// A block squeezed 3 mm along x inside its own smoothed outline, every node but the pushed
+// face in contact. The nodes on the box's edges are pressed outward onto the outline's
+// rounded edges (s = 0.5 mm), whose curvature adds a sliding stiffness p κ far above the
+// elements' own: with only the elements in the step, those nodes flipped across the edge
+// every step (0.12 mm) and DR ran out of steps. With their masses raised for it
+// (raiseContactMasses), DR converges, and to Newton's answer within its tolerance.
+TEST(Contact, SceneSmoothedMeshExteriorSqueezedBlockConverges) {
+  const WallScene w;
+  SceneLoads loads;
+  loads.hasContact = true;
+  loads.contactMeshExterior = true;
+  loads.contactSmoothed = true;
+  loads.contactSpacingMm = 0.5;
+  for (int i = 0; i < w.mesh.nodeCount(); ++i)
+    if (w.mesh.X(0, i) > 1e-9) loads.contactNodes.push_back(i);  // the pushed face is prescribed
+  ContactConstraint contact;
+  const std::unique_ptr<RigidSurface> surface = sceneContact(loads, w.mesh, 0, contact);
+  DynamicRelaxationOptions o;
+  o.tolerance = 1e-4;
+  o.contact = contact;
+  o.maxIterations = 20000;
+  Eigen::Matrix3Xd u;
+  const SolveReport r = solveDynamicRelaxation(w.model, w.bc, u, o);
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  EXPECT_NE(r.message.find("contact masses raised"), std::string::npos) << r.message;
+  for (std::size_t k = 0; k < contact.nodes.size(); ++k) {
+    const int i = contact.nodes[k];
+    EXPECT_LE(contactQuery(contact, static_cast<int>(k), w.mesh.X.col(i) + u.col(i)).signedDistance, 1e-9)
+        << "node " << i << " outside its level";
+  }
+  NewtonOptions no;
+  no.contact = contact;
+  Eigen::Matrix3Xd un;
+  const SolveReport rn = solveNewton(w.model, w.bc, un, no);
+  ASSERT_TRUE(rn.converged()) << rn.message;
+  EXPECT_LT((u - un).colwise().norm().maxCoeff(), o.tolerance) << r.message << "\n" << rn.message;
+}

@@ -36,6 +36,9 @@ struct SurfaceQueryCache {
 class RigidSurface {
  public:
   virtual ~RigidSurface() = default;
+  /// True when the normal is continuous (a smoothed surface), so that a frictionless
+  /// reaction is along it; false for triangles, whose pseudo-normal jumps at the edges.
+  virtual bool continuousNormal() const { return false; }
   /// Thread-safe query.
   virtual SurfaceQuery query(const Eigen::Vector3d& x) const = 0;
   /// The same answer as query(x), computed from `cache` while x stays within its reach and

@@ -249,7 +249,8 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   double firstBound = 0;  // first finite error bound after the ramp (progress only)
   double shown = 0;       // largest fraction done reported so far
   // max|r| over free, non-contact DOFs / max(|f_ext|, |reaction|): the convergence check's
-  // second half (contact DOFs carry the skull's reaction, which r does not include).
+  // second half (contact DOFs carry the skull's reaction, which r does not include; on a
+  // smooth surface their tangential part and the reaction's sign are checked too).
   Eigen::Matrix3Xd balanceMask = freeMask;
   for (int node : opt.contact.nodes) balanceMask.col(node).setZero();
   double relResidual = NAN;
@@ -260,6 +261,21 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       scale = std::max(scale, std::abs(load));
       if (balanceMask.data()[i] > 0) r = std::max(r, std::abs(load - fi.data()[i]));
       else if (freeMask.data()[i] == 0) scale = std::max(scale, std::abs(fi.data()[i]));
+    }
+    // On a surface with a continuous normal the reaction is along it: a touching contact
+    // node must balance tangentially (and push, not pull), one off the surface entirely.
+    // (At a faceted surface's edges the reaction is not along the pseudo-normal.)
+    if (opt.contact.surface && opt.contact.surface->continuousNormal()) {
+      const Eigen::Matrix3Xd& X0 = model.referencePositions();
+      for (std::size_t k = 0; k < opt.contact.nodes.size(); ++k) {
+        const int i = opt.contact.nodes[k];
+        const Eigen::Vector3d net = s * dofs.load.col(i) - fi.col(i);
+        const SurfaceQuery q = contactQuery(opt.contact, static_cast<int>(k), X0.col(i) + u.col(i));
+        const double pn = q.normal.norm() > 0 ? net.dot(q.normal.normalized()) : 0.0;
+        const bool pressed = q.signedDistance >= -1e-3 * h && pn > 0;
+        if (pressed) scale = std::max(scale, pn);
+        r = std::max(r, pressed ? (net - pn * q.normal.normalized()).cwiseAbs().maxCoeff() : net.cwiseAbs().maxCoeff());
+      }
     }
     // Round-off floor for unloaded models: 1e-6 of the force that moves a typical node by
     // a typical element size (k_ii ≈ m_i λmax in the scaled masses; the median mass, as

@@ -80,7 +80,9 @@ struct DynamicRelaxationOptions {
 /// z² − (1 + β − αλ) z + β, √β once the estimate is below the guess. A mode the increments
 /// do not show yet is overdamped by an overestimated λmin, and slow; it is still bounded
 /// (with skull contact the first quotients after the ramp overestimate λmin up to 6×),
-/// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|).
+/// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|)
+/// (on a surface with a continuous normal, RigidSurface::continuousNormal, also over the
+/// contact nodes: tangential r where they press on it, all of r where they do not).
 /// With contact, a node pressed with force p onto a surface of tangential curvature κ gains
 /// the sliding stiffness p κ, which λmax(M⁻¹K) does not include: at every re-check interval
 /// its mass is raised to at least p κ / (0.2 λmax) (else it flips across a sharply rounded

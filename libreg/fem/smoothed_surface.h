@@ -46,6 +46,7 @@ class SmoothedSurface final : public RigidSurface {
   SurfaceQuery query(const Eigen::Vector3d& x) const override;
   /// The same for the level set φ = level: signedDistance = φ(x) − level.
   SurfaceQuery queryLevel(const Eigen::Vector3d& x, double level) const override;
+  bool continuousNormal() const override { return true; }
   /// ∇²φ(x), exact.
   Eigen::Matrix3d gapHessian(const Eigen::Vector3d& x, double level, double delta) const override;
   /// Uses the cache only for its clearance test: a point further inside than the Lipschitz

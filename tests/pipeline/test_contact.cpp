@@ -226,18 +226,26 @@ TEST(Contact, SceneSmoothedSphereNewtonMatchesDynamicRelaxation) {
   EXPECT_LT(hi, 0.001 + no.contactTolerance) << "a face node is beyond the smoothed sphere";
 }
 
+// Scene contact of the block's nodes (all, or all but its x = 0 face) with its own exterior,
+// smoothed at a 0.5 mm spacing.
+static SceneLoads smoothedExteriorContact(const TetMesh& mesh, bool skipFaceX0) {
+  SceneLoads loads;
+  loads.hasContact = true;
+  loads.contactMeshExterior = true;
+  loads.contactSmoothed = true;
+  loads.contactSpacingMm = 0.5;
+  for (int i = 0; i < mesh.nodeCount(); ++i)
+    if (!skipFaceX0 || mesh.X(0, i) > 1e-9) loads.contactNodes.push_back(i);
+  return loads;
+}
+
 // Contact of every node with the mesh's own exterior, smoothed: the nodes on the outline
 // keep their rest level (φ there, the smoothing's offset from the facets), every interior
 // node gets level 0 — not its rest level, which would pin it in place (it could never move
 // towards the outline).
 TEST(Contact, SceneSmoothedMeshExteriorLevelsPinOnlyTheOutlineNodes) {
   const WallScene w;
-  SceneLoads loads;
-  loads.hasContact = true;
-  loads.contactMeshExterior = true;
-  loads.contactSmoothed = true;
-  loads.contactSpacingMm = 0.5;
-  for (int i = 0; i < w.mesh.nodeCount(); ++i) loads.contactNodes.push_back(i);
+  const SceneLoads loads = smoothedExteriorContact(w.mesh, false);
   ContactConstraint contact;
   const std::unique_ptr<RigidSurface> surface = sceneContact(loads, w.mesh, 0, contact);
   ASSERT_EQ(contact.levels.size(), loads.contactNodes.size());
@@ -266,13 +274,7 @@ TEST(Contact, SceneSmoothedMeshExteriorLevelsPinOnlyTheOutlineNodes) {
 // (7.5e-5 mm at 1e-3 mm; 2.1e-5 mm at 1e-5 and 4.3e-6 mm at 1e-6 mm, the bound 2–4× short there).
 TEST(Contact, SceneSmoothedMeshExteriorSqueezedBlockConverges) {
   const WallScene w;
-  SceneLoads loads;
-  loads.hasContact = true;
-  loads.contactMeshExterior = true;
-  loads.contactSmoothed = true;
-  loads.contactSpacingMm = 0.5;
-  for (int i = 0; i < w.mesh.nodeCount(); ++i)
-    if (w.mesh.X(0, i) > 1e-9) loads.contactNodes.push_back(i);  // the pushed face is prescribed
+  const SceneLoads loads = smoothedExteriorContact(w.mesh, true);  // the pushed face is prescribed
   ContactConstraint contact;
   const std::unique_ptr<RigidSurface> surface = sceneContact(loads, w.mesh, 0, contact);
   DynamicRelaxationOptions o;

@@ -83,7 +83,9 @@ Eigen::VectorXd stiffnessMassFloor(const FeModel& model, const DofConstraints& d
 
 // Largest Rayleigh quotient vᵀKv / vᵀMv seen in `iterations` power iterations of M⁻¹K on
 // the free DOFs at u (f0 = f_int(u)); v is the start vector and returns the last iterate.
-// K v by one-sided differences in both directions (the larger quotient is kept).
+// K v by one-sided differences, in alternate directions (bi-modular stiffness is one-sided:
+// both sides are seen, at one force pass per iteration; both at every iteration cost twice
+// the passes for the same estimate: 0.06604 against 0.06605 on the 4.7 mm craniotomy).
 double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, const Eigen::Matrix3Xd& f0,
                                const Eigen::Matrix3Xd& freeMask, const Eigen::VectorXd& mass, Eigen::Matrix3Xd& v,
                                ForceWorkspace& ws, int iterations, double h) {
@@ -97,17 +99,11 @@ double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, 
     const double eps = 1e-6 * h;
     double vMv = 0;
     for (Eigen::Index i = 0; i < v.cols(); ++i) vMv += mass[i] * v.col(i).squaredNorm();
-    Kv.setZero();
-    double rq[2] = {0, 0};
-    for (int side = 0; side < 2; ++side) {
-      const double e = side == 0 ? eps : -eps;
-      up = u + e * v;
-      if (model.internalForce(up, fp, ws).invertedElement >= 0) continue;
-      const Eigen::Matrix3Xd Ks = ((fp - f0) / e).cwiseProduct(freeMask);
-      rq[side] = v.cwiseProduct(Ks).sum() / vMv;
-      if (rq[side] >= rq[1 - side] || side == 0) Kv = Ks;
-    }
-    best = std::max({best, rq[0], rq[1]});
+    const double e = it % 2 == 0 ? eps : -eps;
+    up = u + e * v;
+    if (model.internalForce(up, fp, ws).invertedElement >= 0) continue;  // v unchanged: the other side next
+    Kv = ((fp - f0) / e).cwiseProduct(freeMask);
+    best = std::max(best, v.cwiseProduct(Kv).sum() / vMv);
     for (Eigen::Index i = 0; i < v.cols(); ++i) v.col(i) = Kv.col(i) / mass[i];
   }
   return best;
@@ -122,11 +118,14 @@ double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, 
 // load factor. True when a mass was raised.
 bool raiseContactMasses(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& u,
                         const Eigen::Matrix3Xd& f, const Eigen::Matrix3Xd& load, double s, double lmax, double h,
-                        const Eigen::VectorXd& mass, Eigen::VectorXd& contactMass) {
+                        const Eigen::VectorXd& mass, Eigen::VectorXd& contactMass, int threads) {
   bool raised = false;
-  const double delta = 1e-2 * h;  // as Newton's curvature term: rounds a faceted normal's jumps
-  for (std::size_t k = 0; k < contact.nodes.size(); ++k) {
-    const int i = contact.nodes[k], kk = static_cast<int>(k);
+  const double delta = 1e-2 * h;  // as Newton's curvature term (unused by a smoothed surface: exact)
+  const int nc = static_cast<int>(contact.nodes.size());
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(|| : raised)
+  for (int kk = 0; kk < nc; ++kk) {
+    const std::size_t k = static_cast<std::size_t>(kk);
+    const int i = contact.nodes[k];
     const Eigen::Vector3d x = X.col(i) + u.col(i);
     if (!x.allFinite()) continue;
     const SurfaceQuery q = contactQuery(contact, kk, x);
@@ -471,10 +470,13 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       checkpointStep = n + 1;
     }
     // Contact pressure grows with the load, and a sliding 2-cycle barely changes u: checked
-    // at every interval, moved or not (pressures from this step's f_int, in fPrev now).
-    if (opt.contact.surface && interval > 0 && n > 0 && n % interval == 0) {
+    // at every interval, moved or not (pressures from this step's f_int, in fPrev now). Only
+    // on a surface with a continuous normal: a faceted one's curvature is all in its edges,
+    // where a node slips rather than cycles (and its 7 queries per node cost 0.13 s in the
+    // default registration).
+    if (opt.contact.surface && opt.contact.surface->continuousNormal() && interval > 0 && n > 0 && n % interval == 0) {
       const auto t0 = Clock::now();
-      if (raiseContactMasses(opt.contact, model.referencePositions(), u, fPrev, dofs.load, sNow, lmax, h, mass, contactMass)) {
+      if (raiseContactMasses(opt.contact, model.referencePositions(), u, fPrev, dofs.load, sNow, lmax, h, mass, contactMass, threads)) {
         updateMasses();
         invMass = mass.cwiseInverse();
         ++contactMassRaises;

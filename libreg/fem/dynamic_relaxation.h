@@ -64,7 +64,7 @@ struct DynamicRelaxationOptions {
 /// larger of that and s·max_c K_ii at rest: heavier masses only lower λmax(M⁻¹K), so the
 /// bound λmax ≤ 1 still holds. The element bound overestimates λmax (several
 /// times for averaged-pressure tets), so λmax is estimated by power iteration with Rayleigh
-/// quotients of K v = (f_int(u ± εv) − f_int(u))/(±ε) (both signs: bi-modular stiffness is
+/// quotients of K v = (f_int(u ± εv) − f_int(u))/(±ε) (signs alternating: bi-modular stiffness is
 /// one-sided), taken ×maxEigenSafety, re-estimated at every re-check (where the element bound is
 /// re-evaluated only for tets whose F moved by more than 0.03 since); should the iteration
 /// still go unstable (or invert an element, or go non-finite) it restarts from the last

@@ -87,10 +87,8 @@ double FeModel::strainEnergy(const Eigen::Matrix3Xd& u) const {
 }
 
 namespace {
-// One quadrature point of the stability bound: κ Σ_a |cof F ∂N_a|²/m_a + ‖A − κ cof⊗cof‖_F λmax(S).
-template <int K>
-double pointBound(const KernelMaterial& mat, double kappa, const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>& F,
-                  const Eigen::Matrix<double, K, 3>& D, const Eigen::Matrix<double, K, 1>& m, double lmaxS) {
+// ‖A − κ cof⊗cof‖_F at F, A = ∂P/∂F: the material part of the stability bound below.
+double tangentNorm(const KernelMaterial& mat, double kappa, const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>& F) {
   // One-sided differences (relative error ~1e-6 is ample for a stability bound).
   const double h = 1e-6;
   Eigen::Matrix<double, 9, 9> A;
@@ -107,9 +105,20 @@ double pointBound(const KernelMaterial& mat, double kappa, const Eigen::Matrix<d
   const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> cof = Fc.determinant() * Fc.inverse().transpose();
   const Eigen::Map<const Eigen::Matrix<double, 9, 1>> cv(cof.data());
   A -= kappa * cv * cv.transpose();
+  return A.norm();
+}
+
+// One quadrature point of the stability bound: κ Σ_a |cof F ∂N_a|²/m_a + ‖A − κ cof⊗cof‖_F λmax(S).
+// atRest: tangentNorm at F = I (the same for every element of a region), or < 0 to evaluate.
+template <int K>
+double pointBound(const KernelMaterial& mat, double kappa, const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>& F,
+                  const Eigen::Matrix<double, K, 3>& D, const Eigen::Matrix<double, K, 1>& m, double lmaxS,
+                  double atRest = -1) {
+  const Eigen::Matrix3d Fc = F;
+  const Eigen::Matrix3d cof = Fc.determinant() * Fc.inverse().transpose();
   double vol = 0;
-  for (int a = 0; a < K; ++a) vol += (Eigen::Matrix3d(cof) * D.row(a).transpose()).squaredNorm() / m[a];
-  return kappa * vol + A.norm() * lmaxS;
+  for (int a = 0; a < K; ++a) vol += (cof * D.row(a).transpose()).squaredNorm() / m[a];
+  return kappa * vol + (atRest >= 0 ? atRest : tangentNorm(mat, kappa, F)) * lmaxS;
 }
 }  // namespace
 
@@ -128,6 +137,10 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, St
   mq.head<4>().setConstant(1.0 / 36.0);
   mq.tail<6>().setConstant(4.0 / 27.0);
   const Eigen::Vector4d ml = Eigen::Vector4d::Constant(0.25);
+  // The tangent's norm at rest, once per region: the whole bound at u = 0 (DR's setup).
+  std::vector<double> restNorm(d.regions.size());
+  for (std::size_t r = 0; r < d.regions.size(); ++r)
+    restNorm[r] = tangentNorm(d.regions[r].material, d.regions[r].kappa, Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Identity());
   const bool useCache = cache.tolerance >= 0 && !d.quadratic();
   const bool cached = useCache && cache.F.size() == 9 * static_cast<std::size_t>(M);
   if (useCache && !cached) {
@@ -136,7 +149,8 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, St
   }
 #pragma omp parallel for schedule(static) num_threads(d.threads)
   for (int k = 0; k < M; ++k) {
-    const KernelRegion& reg = d.regions[d.elementRegion[d.schedule.order[k]]];
+    const int region = d.elementRegion[d.schedule.order[k]];
+    const KernelRegion& reg = d.regions[region];
     double bound = 0;
     if (d.quadratic()) {
       Eigen::Matrix<double, 3, 10> Ue;
@@ -158,7 +172,8 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, St
         }
       }
       const Eigen::Matrix<double, 4, 3> D = linearGradients(d.lin, k);
-      bound = pointBound<4>(reg.material, reg.kappa, F, D, ml, d.lmaxS[k]);
+      const bool rest = F.isIdentity(0.0);
+      bound = pointBound<4>(reg.material, reg.kappa, F, D, ml, d.lmaxS[k], rest ? restNorm[region] : -1.0);
       if (useCache) {
         std::copy(F.data(), F.data() + 9, Fc);
         cache.bound[k] = bound;

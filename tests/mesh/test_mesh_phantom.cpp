@@ -11,7 +11,7 @@ using namespace brainshift;
 
 namespace {
 
-// Smallest dihedral angle we accept, degrees. Perturbation and exudation aim at 10°;
+// Smallest dihedral angle we accept, degrees. Perturbation and exudation aim at 7°;
 // below 5° the element's stable explicit step (∝ smallest altitude) and the conditioning of
 // the implicit tangent degrade sharply, so 5° is the documented floor.
 constexpr double kMinDihedralDeg = 5.0;

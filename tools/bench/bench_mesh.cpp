@@ -1,5 +1,6 @@
 // Meshing benchmark (not a test): default phantom meshed at several sizes; prints a table
 // and writes CSV. Usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise]
+// [--sliver-bound DEG] (perturbation and exudation target, default ImageMeshOptions' 7°)
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -29,11 +30,12 @@ int main(int argc, char** argv) {
       for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
     } else if (a == "--smooth-mm" && i + 1 < argc) base.labelSmoothingMm = std::stod(argv[++i]);
     else if (a == "--no-optimise") base.perturb = base.exude = false;
+    else if (a == "--sliver-bound" && i + 1 < argc) base.sliverBoundDeg = std::stod(argv[++i]);
     else if (a == "--no-perturb") base.perturb = false;
     else if (a == "--facet-distance" && i + 1 < argc) base.facetDistanceMm = std::stod(argv[++i]);
     else if (a == "--verbose") verbose = true;
     else {
-      std::fprintf(stderr, "usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise]\n");
+      std::fprintf(stderr, "usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise] [--sliver-bound DEG]\n");
       return 2;
     }
   }

@@ -82,13 +82,14 @@ Eigen::VectorXd stiffnessMassFloor(const FeModel& model, const DofConstraints& d
 }
 
 // Largest Rayleigh quotient vᵀKv / vᵀMv seen in `iterations` power iterations of M⁻¹K on
-// the free DOFs at u (f0 = f_int(u)); v is the start vector and returns the last iterate.
+// the free DOFs at u (f0 = f_int(u)); v is the start vector and returns the last iterate;
+// side counts the difference directions used so far (kept by the caller).
 // K v by one-sided differences, in alternate directions (bi-modular stiffness is one-sided:
 // both sides are seen, at one force pass per iteration; both at every iteration cost twice
 // the passes for the same estimate: 0.06604 against 0.06605 on the 4.7 mm craniotomy).
 double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, const Eigen::Matrix3Xd& f0,
                                const Eigen::Matrix3Xd& freeMask, const Eigen::VectorXd& mass, Eigen::Matrix3Xd& v,
-                               ForceWorkspace& ws, int iterations, double h) {
+                               ForceWorkspace& ws, int iterations, double h, int& side) {
   Eigen::Matrix3Xd up(3, u.cols()), fp(3, u.cols()), Kv(3, u.cols());
   double best = 0;
   for (int it = 0; it < iterations; ++it) {
@@ -99,7 +100,7 @@ double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, 
     const double eps = 1e-6 * h;
     double vMv = 0;
     for (Eigen::Index i = 0; i < v.cols(); ++i) vMv += mass[i] * v.col(i).squaredNorm();
-    const double e = it % 2 == 0 ? eps : -eps;
+    const double e = side++ % 2 == 0 ? eps : -eps;  // the parity carries over between calls
     up = u + e * v;
     if (model.internalForce(up, fp, ws).invertedElement >= 0) continue;  // v unchanged: the other side next
     Kv = ((fp - f0) / e).cwiseProduct(freeMask);
@@ -110,15 +111,17 @@ double powerIterationLambdaMax(const FeModel& model, const Eigen::Matrix3Xd& u, 
 }
 
 // Contact-curvature mass floor: a contact node pressed with force p onto a surface whose
-// tangential curvature is κ gains the sliding stiffness p κ (Newton's p ∇²g), which the λmax
-// of M⁻¹K does not include. Where p κ / m_i exceeds the step's margin above the estimate,
-// (1 − 1/maxEigenSafety) λmax, that node's sliding mode is unstable: it flips across the
-// surface's crest every step, a bounded 2-cycle no back-off catches. Raises contactMass[i]
-// to 1.2 · p κ / (0.2 λmax) where the mass is below p κ / (0.2 λmax); f = f_int(u), s the
-// load factor. True when a mass was raised.
+// tangential curvature is κ = λmax(P ∇²φ P) / |∇φ| (P the tangent projector) gains the
+// sliding stiffness p κ (Newton's μ ∇²φ with μ = p / |∇φ|), which the λmax of M⁻¹K does not
+// include. Where p κ / m_i exceeds the step's margin above the estimate, (1 − 1/safety) λmax,
+// that node's sliding mode is unstable: it flips across the surface's crest every step, a
+// bounded 2-cycle no back-off catches. Raises contactMass[i] to 1.2 · p κ / (margin λmax)
+// where the mass is below p κ / (margin λmax); f = f_int(u) at this u, s the load factor,
+// freeMask the free DOFs. True when a mass was raised.
 bool raiseContactMasses(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& u,
-                        const Eigen::Matrix3Xd& f, const Eigen::Matrix3Xd& load, double s, double lmax, double h,
-                        const Eigen::VectorXd& mass, Eigen::VectorXd& contactMass, int threads) {
+                        const Eigen::Matrix3Xd& f, const Eigen::Matrix3Xd& load, const Eigen::Matrix3Xd& freeMask,
+                        double s, double lmax, double margin, double h, const Eigen::VectorXd& mass,
+                        Eigen::VectorXd& contactMass, int threads) {
   bool raised = false;
   const double delta = 1e-2 * h;  // as Newton's curvature term (unused by a smoothed surface: exact)
   const int nc = static_cast<int>(contact.nodes.size());
@@ -131,14 +134,14 @@ bool raiseContactMasses(const ContactConstraint& contact, const Eigen::Matrix3Xd
     const SurfaceQuery q = contactQuery(contact, kk, x);
     if (q.signedDistance < -1e-3 * h || !(q.normal.norm() > 0)) continue;  // not touching
     const Eigen::Vector3d n = q.normal.normalized();
-    const double p = (s * load.col(i) - f.col(i)).dot(n);  // pushed outward onto the surface
+    const double p = (s * load.col(i) - f.col(i)).cwiseProduct(freeMask.col(i)).dot(n);  // pushed onto the surface
     if (!(p > 0)) continue;
     const double level = contact.levels.empty() ? 0.0 : contact.levels[k];
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
     const Eigen::Matrix3d H = P * contact.surface->gapHessian(x, level, delta) * P;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
     es.computeDirect(0.5 * (H + H.transpose()), Eigen::EigenvaluesOnly);
-    const double need = p * std::max(0.0, es.eigenvalues().maxCoeff()) / (0.2 * lmax);
+    const double need = p * std::max(0.0, es.eigenvalues().maxCoeff()) / q.normal.norm() / (margin * lmax);
     if (std::isfinite(need) && need > mass[i] && need > contactMass[i]) {
       contactMass[i] = 1.2 * need;
       raised = true;
@@ -212,12 +215,14 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
   for (int i = 0; i < N; ++i)
     for (int c = 0; c < 3; ++c) eigenVector(c, i) = ((i * 7 + c * 3) % 11) / 5.0 - 1.0;
   int backoffs = 0;
+  int eigenSide = 0;  // powerIterationLambdaMax's alternation of the difference direction
   int contactMassRaises = 0;  // re-checks that raised a contact node's mass
   double lmaxEstimate = 1.0;
   auto estimateLambdaMax = [&](int iterations) {
     if (opt.maxEigenIterations <= 0 || backoffs > 0) return;  // after a back-off: trust only the bound
     model.internalForce(u, f, ws);
-    const double estimate = powerIterationLambdaMax(model, u, f, freeMask, mass, eigenVector, ws, iterations, hMin);
+    const double estimate =
+        powerIterationLambdaMax(model, u, f, freeMask, mass, eigenVector, ws, iterations, hMin, eigenSide);
     if (!(estimate > 0) || !std::isfinite(estimate)) return;  // no usable estimate: keep the current λmax
     lmaxEstimate = estimate;
     lmax = std::clamp(opt.maxEigenSafety * lmaxEstimate, 1e-3, 1.0);
@@ -268,8 +273,9 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       const Eigen::Matrix3Xd& X0 = model.referencePositions();
       for (std::size_t k = 0; k < opt.contact.nodes.size(); ++k) {
         const int i = opt.contact.nodes[k];
-        const Eigen::Vector3d net = s * dofs.load.col(i) - fi.col(i);
-        const SurfaceQuery q = contactQuery(opt.contact, static_cast<int>(k), X0.col(i) + u.col(i));
+        // fi is f_int at the start of the step, before its increment du
+        const Eigen::Vector3d net = (s * dofs.load.col(i) - fi.col(i)).cwiseProduct(freeMask.col(i));
+        const SurfaceQuery q = contactQuery(opt.contact, static_cast<int>(k), X0.col(i) + u.col(i) - du.col(i));
         const double pn = q.normal.norm() > 0 ? net.dot(q.normal.normalized()) : 0.0;
         const bool pressed = q.signedDistance >= -1e-3 * h && pn > 0;
         if (pressed) scale = std::max(scale, pn);
@@ -321,7 +327,7 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     auto backOff = [&] {
       if (lmax >= 1.0) return false;
       lmax = std::min(1.0, 2 * lmax);
-      if (lmax >= 1.0) startOver();  // at the rigorous bound: exactly as without the estimate
+      if (lmax >= 1.0) startOver();  // at the rigorous bound: as without the estimate (raised contact masses kept)
       replay();
       ++backoffs;
       if (opt.verbose) std::fprintf(stderr, "DR step %d: unstable, lambda_max raised to %.3g\n", n, lmax);
@@ -352,6 +358,25 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
       break;
     }
     const bool ramping = n < loadSteps;
+    // Stable-step re-checks (below) every `interval` steps; during the ramp the deformation
+    // grows quickly: five times over it.
+    const int interval = ramping ? std::max(10, std::min(opt.recheckInterval, loadSteps / 5)) : opt.recheckInterval;
+    // Contact pressure grows with the load, and a sliding 2-cycle barely changes u: the
+    // contact masses are checked at every interval, moved or not, here where f = f_int(u).
+    // Only on a surface with a continuous normal: a faceted one's curvature is all in its
+    // edges, where a node slips rather than cycles (and its 7 queries per node took the
+    // default registration's re-checks from 0.04 to 0.17 s).
+    if (opt.contact.surface && opt.contact.surface->continuousNormal() && interval > 0 && n > 0 && n % interval == 0) {
+      const auto t0 = Clock::now();
+      const double margin = std::clamp(1 - 1 / opt.maxEigenSafety, 0.05, 0.2);
+      if (raiseContactMasses(opt.contact, model.referencePositions(), u, f, dofs.load, freeMask, sNow, lmax, margin, h,
+                             mass, contactMass, threads)) {
+        updateMasses();
+        invMass = mass.cwiseInverse();
+        ++contactMassRaises;
+      }
+      tCheck += since(t0);
+    }
     double maxDu = 0, maxR = 0, dot = 0, rnum = 0, rden = 0;
     const double alpha = hb.alpha, beta = hb.beta;
     double* U = u.data();
@@ -443,8 +468,6 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     }
     // Stable-step re-check at the current deformation (when it has changed by more than a
     // tenth of the smallest element since the last one); checkpoint.
-    // During the ramp the deformation grows quickly: re-check five times over it.
-    const int interval = ramping ? std::max(10, std::min(opt.recheckInterval, loadSteps / 5)) : opt.recheckInterval;
     if (interval > 0 && n > 0 && n % interval == 0 && (u - lastChecked).cwiseAbs().maxCoeff() > 0.1 * hMin) {
       const auto t0 = Clock::now();
       checkpoint = u;
@@ -468,20 +491,6 @@ SolveReport relax(const FeModel& model, const BoundaryConditions& bc, Eigen::Mat
     } else if (interval > 0 && n > 0 && n % interval == 0) {
       checkpoint = u;
       checkpointStep = n + 1;
-    }
-    // Contact pressure grows with the load, and a sliding 2-cycle barely changes u: checked
-    // at every interval, moved or not (pressures from this step's f_int, in fPrev now). Only
-    // on a surface with a continuous normal: a faceted one's curvature is all in its edges,
-    // where a node slips rather than cycles (and its 7 queries per node cost 0.13 s in the
-    // default registration).
-    if (opt.contact.surface && opt.contact.surface->continuousNormal() && interval > 0 && n > 0 && n % interval == 0) {
-      const auto t0 = Clock::now();
-      if (raiseContactMasses(opt.contact, model.referencePositions(), u, fPrev, dofs.load, sNow, lmax, h, mass, contactMass, threads)) {
-        updateMasses();
-        invMass = mass.cwiseInverse();
-        ++contactMassRaises;
-      }
-      tCheck += since(t0);
     }
     if (opt.progress && n % 50 == 0) {
       double done = 0.3 * std::min(1.0, static_cast<double>(n) / loadSteps);

@@ -25,7 +25,8 @@ struct DynamicRelaxationOptions {
   double rampPeriods = 0.25;
   int convergedSteps = 10;    ///< consecutive steps the bound must stay below tolerance
   double safetyFactor = 1.5;  ///< stop when safetyFactor × bound < tolerance (the bound assumes one dominant mode)
-  /// ... and when the out-of-balance force at free, non-contact DOFs is at most this × the
+  /// ... and when the out-of-balance force at free, non-contact DOFs (on a surface with a
+  /// continuous normal, contact nodes too: tangential where pressed) is at most this × the
   /// force scale (largest load or reaction): the bound reads the increments, which stall
   /// where mass scaling made nodes heavy (slivers), while their residual stays large
   double residualTolerance = 1e-3;
@@ -83,10 +84,11 @@ struct DynamicRelaxationOptions {
 /// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|)
 /// (on a surface with a continuous normal, RigidSurface::continuousNormal, also over the
 /// contact nodes: tangential r where they press on it, all of r where they do not).
-/// With contact, a node pressed with force p onto a surface of tangential curvature κ gains
-/// the sliding stiffness p κ, which λmax(M⁻¹K) does not include: at every re-check interval
-/// its mass is raised to at least p κ / (0.2 λmax) (else it flips across a sharply rounded
-/// edge every step, a bounded 2-cycle).
+/// On a contact surface with a continuous normal, a node pressed with force p onto it where
+/// its tangential curvature is κ gains the sliding stiffness p κ, which λmax(M⁻¹K) does not
+/// include: at every re-check interval its mass is raised to at least p κ / (m λmax),
+/// m = min(0.2, 1 − 1/maxEigenSafety) (else it flips across a sharply rounded edge every
+/// step, a bounded 2-cycle).
 SolveReport solveDynamicRelaxation(const FeModel& model, const BoundaryConditions& bc, Eigen::Matrix3Xd& u,
                                    const DynamicRelaxationOptions& options = {});
 

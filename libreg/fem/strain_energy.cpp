@@ -138,9 +138,9 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, St
   mq.tail<6>().setConstant(4.0 / 27.0);
   const Eigen::Vector4d ml = Eigen::Vector4d::Constant(0.25);
   // The tangent's norm at rest, once per region: the whole bound at u = 0 (DR's setup).
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> I = Eigen::Matrix3d::Identity();
   std::vector<double> restNorm(d.regions.size());
-  for (std::size_t r = 0; r < d.regions.size(); ++r)
-    restNorm[r] = tangentNorm(d.regions[r].material, d.regions[r].kappa, Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Identity());
+  for (std::size_t r = 0; r < d.regions.size(); ++r) restNorm[r] = tangentNorm(d.regions[r].material, d.regions[r].kappa, I);
   const bool useCache = cache.tolerance >= 0 && !d.quadratic();
   const bool cached = useCache && cache.F.size() == 9 * static_cast<std::size_t>(M);
   if (useCache && !cached) {

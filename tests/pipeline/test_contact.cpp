@@ -270,25 +270,35 @@ TEST(Contact, SceneSmoothedMeshExteriorLevelsPinOnlyTheOutlineNodes) {
 // rounded edges (s = 0.5 mm), whose curvature adds a sliding stiffness p κ far above the
 // elements' own: with only the elements in the step, those nodes flipped across the edge
 // every step (0.12 mm) and DR ran out of steps. With their masses raised for it
-// (raiseContactMasses), DR converges, and to Newton's answer within its tolerance
-// (7.5e-5 mm at 1e-3 mm; 2.1e-5 mm at 1e-5 and 4.3e-6 mm at 1e-6 mm, the bound 2–4× short there).
+// (raiseContactMasses), DR converges, and to Newton's answer within its tolerance (from
+// 1e-3 to 1e-6 mm: 5.5e-5, 1.6e-6, 1.2e-6, 5.4e-7 mm), in frictionless equilibrium: the
+// pressed nodes' out-of-balance force is along the normal, pushing, the others' is ~0.
 TEST(Contact, SceneSmoothedMeshExteriorSqueezedBlockConverges) {
   const WallScene w;
   const SceneLoads loads = smoothedExteriorContact(w.mesh, true);  // the pushed face is prescribed
   ContactConstraint contact;
   const std::unique_ptr<RigidSurface> surface = sceneContact(loads, w.mesh, 0, contact);
   DynamicRelaxationOptions o;
-  o.tolerance = 1e-3;
+  o.tolerance = 1e-4;
   o.contact = contact;
   o.maxIterations = 20000;
   Eigen::Matrix3Xd u;
   const SolveReport r = solveDynamicRelaxation(w.model, w.bc, u, o);
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
   EXPECT_NE(r.message.find("contact masses raised"), std::string::npos) << r.message;
+  Eigen::Matrix3Xd f(3, w.model.nodeCount());
+  ForceWorkspace ws = w.model.makeWorkspace();
+  w.model.internalForce(u, f, ws);
+  double scale = 0;  // the largest reaction: the pushed face's, or the outline's on a node
+  for (const auto& p : w.bc.prescribed) scale = std::max(scale, f.col(p.node).norm());
   for (std::size_t k = 0; k < contact.nodes.size(); ++k) {
     const int i = contact.nodes[k];
-    EXPECT_LE(contactQuery(contact, static_cast<int>(k), w.mesh.X.col(i) + u.col(i)).signedDistance, 1e-9)
-        << "node " << i << " outside its level";
+    const SurfaceQuery q = contactQuery(contact, static_cast<int>(k), w.mesh.X.col(i) + u.col(i));
+    const Eigen::Vector3d net = -f.col(i), n = q.normal.normalized();  // no external load
+    const bool pressed = q.signedDistance > -1e-6;
+    EXPECT_GT(pressed ? net.dot(n) : 0.0, -1e-3 * scale) << "node " << i << " pulled off the surface";
+    EXPECT_LT((pressed ? Eigen::Vector3d(net - net.dot(n) * n) : net).norm(), 1e-3 * scale)
+        << "node " << i << (pressed ? ": tangential" : ": free") << " out-of-balance force";
   }
   NewtonOptions no;
   no.contact = contact;

@@ -35,7 +35,9 @@ int main(int argc, char** argv) {
     else if (a == "--facet-distance" && i + 1 < argc) base.facetDistanceMm = std::stod(argv[++i]);
     else if (a == "--verbose") verbose = true;
     else {
-      std::fprintf(stderr, "usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise] [--sliver-bound DEG]\n");
+      std::fprintf(stderr,
+                   "usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise] "
+                   "[--sliver-bound DEG]\n");
       return 2;
     }
   }

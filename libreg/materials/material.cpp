@@ -1,7 +1,11 @@
 #include "materials/material.h"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <type_traits>
+
+#include "core/error.h"
 
 namespace brainshift {
 
@@ -47,6 +51,25 @@ Eigen::Matrix3d firstPiola(const Material& m, const Eigen::Matrix3d& F) {
         } else {
           return F * x.stress(F.transpose() * F);
         }
+      },
+      m);
+}
+
+Material scaledStiffness(const Material& m, double k) {
+  if (!(k > 0) || !std::isfinite(k))
+    throw InputError("scaledStiffness: k must be positive and finite (got " + std::to_string(k) + ")");
+  auto scaled = [k](Ogden o) {
+    for (auto& t : o.terms) t.mu *= k;
+    return Ogden(o.terms, o.kappa * k);
+  };
+  return std::visit(
+      [&](const auto& x) -> Material {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, LinearElastic>) return LinearElastic{x.lambda * k, x.mu * k};
+        else if constexpr (std::is_same_v<T, NeoHookean>) return NeoHookean{x.mu * k, x.kappa * k};
+        else if constexpr (std::is_same_v<T, Bimodular>) return Bimodular(x.muCompression * k, x.muExtension * k, x.kappa * k);
+        else if constexpr (std::is_same_v<T, Ogden>) return scaled(x);
+        else return OgdenViscoelastic(scaled(x.elastic), x.prony);
       },
       m);
 }

@@ -27,6 +27,11 @@ struct SmallStrainModuli {
 };
 SmallStrainModuli smallStrainModuli(const Material& m);
 
+/// The same law k times stiffer: every modulus (μ's, κ, λ) times k, so W → k W and S → k S
+/// at every C, with ν, Ogden exponents and the relaxation spectrum unchanged. Throws
+/// InputError naming 'k' unless k > 0 and finite.
+Material scaledStiffness(const Material& m, double k);
+
 /// True for models that are not frame-invariant (linear elasticity).
 inline bool isSmallStrain(const Material& m) { return std::holds_alternative<LinearElastic>(m); }
 

@@ -88,6 +88,12 @@ std::optional<RefinementBall> evidenceBall(const IntraopEvidence& ev, double mar
 
 }  // namespace
 
+Material labelMaterial(const RegistrationOptions& o, Label l) {
+  if (const auto it = o.materials.find(l); it != o.materials.end()) return it->second;
+  const auto k = o.relativeStiffness.find(l);
+  return k == o.relativeStiffness.end() ? o.parenchyma : scaledStiffness(o.parenchyma, k->second);
+}
+
 RegistrationOutcome runRegistration(const RegistrationInputs& in, const RegistrationOptions& opt, const fs::path& outDir) {
   RegistrationOutcome outcome;
   RegistrationReport& rep = outcome.report;
@@ -207,8 +213,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   std::vector<RegionMaterial> regions;
   for (int l : meshLabelSet) {
     if (opt.voidLabels.count(static_cast<Label>(l))) continue;
-    const auto it = opt.materials.find(static_cast<Label>(l));
-    regions.push_back({l, it != opt.materials.end() ? it->second : opt.parenchyma, 1.0e-3});
+    regions.push_back({l, labelMaterial(opt, static_cast<Label>(l)), 1.0e-3});
   }
   FeModelOptions fo;
   fo.formulation = opt.element;

@@ -12,9 +12,7 @@
 #include "core/image_grid.h"
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
-#include "materials/bimodular.h"
 #include "materials/material.h"
-#include "materials/neo_hookean.h"
 #include "mesh/image_mesher.h"
 #include "pipeline/intraop_evidence.h"
 #include "report/registration_report.h"
@@ -43,7 +41,8 @@ enum class SkullSurface {
   Smoothed,  ///< the tricubic B-spline of the outline's signed distance (C²: Newton converges on it; SmoothedSurface)
 };
 
-/// Model and output choices; the defaults are the registration model of DESIGN.md §3.
+/// Model and output choices; the defaults are those the speed-against-error benchmark
+/// supports (docs/benchmarks.md).
 struct RegistrationOptions {
   double meshSizeMm = 5.0;                 ///< CGAL cell size, mm (5: on the speed-against-error Pareto front, docs/benchmarks.md)
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding meshSizeMm, mm
@@ -54,11 +53,16 @@ struct RegistrationOptions {
   int threads = 0;                         ///< element-loop threads (0: automatic)
   std::vector<Label> meshLabels{1, 2, 3, 4};  ///< labels meshed (the brain); others are outside
   std::map<Label, std::string> names{{1, "parenchyma"}, {2, "ventricles"}, {3, "tumour"}, {4, "brainstem"}};  ///< structure names
-  /// Material per label; labels not listed get `parenchyma`. Defaults
-  /// (DESIGN.md §6 literature values): tumour 3× stiffer, ventricles soft and compressible.
-  std::map<Label, Material> materials{{2, NeoHookean::fromYoungPoisson(100.0, 0.1)},
-                                      {3, Bimodular::fromYoungPoisson(3 * 1800.0, 3 * 900.0, 0.49)}};
-  Material parenchyma = Bimodular{};       ///< material of meshed labels not in `materials` (bi-modular E 1800/900 Pa, ν 0.49)
+  /// Material per label; labels not listed get `parenchyma` (times `relativeStiffness`).
+  /// Default (DESIGN.md §6 literature values): ventricles soft and compressible.
+  std::map<Label, Material> materials{{2, NeoHookean::fromYoungPoisson(100.0, 0.1)}};
+  /// Labels without a `materials` entry that get the parenchyma's law k× stiffer
+  /// (scaledStiffness): the tumour 3× (DESIGN.md §6), whichever law the parenchyma uses.
+  std::map<Label, double> relativeStiffness{{3, 3.0}};
+  /// Material of meshed labels not in `materials`: Ogden, the seed's brain law (E 1200 Pa,
+  /// α = −4.7, ν 0.49). On all five synthetic presets it beats the bi-modular law on the worst
+  /// COG error and the field p95 for ≤ 13 % more time (docs/benchmarks.md, "Material").
+  Material parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
   /// Meshed labels left out of the mechanics (fluid-filled cavities, e.g. ventricles as
   /// voids): their walls move freely, and their inner nodes follow the walls by harmonic
   /// extension so that the warp stays defined inside them.
@@ -90,6 +94,10 @@ struct RegistrationOutcome {
   RegistrationReport report;               ///< the report written (empty structures if the solve failed)
   std::vector<std::filesystem::path> written;  ///< files written into the output directory
 };
+
+/// The material of meshed label `l`: its `materials` entry, else `parenchyma` scaled by its
+/// `relativeStiffness` (1 when absent).
+Material labelMaterial(const RegistrationOptions& o, Label l);
 
 /// Runs the whole job into `outDir` (created if missing). Outputs are staged in a hidden
 /// temporary directory and moved into `outDir` only when everything succeeded, so a failure

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "materials/bimodular.h"
+#include "materials/ogden.h"
 
 namespace brainshift {
 
@@ -30,6 +31,9 @@ std::string describe(const Material& m) {
                   bm->muExtension);
   else if (const auto* nh = std::get_if<NeoHookean>(&m))
     std::snprintf(b, sizeof b, "neo-Hookean, mu %.1f Pa, kappa %.1f Pa", nh->mu, nh->kappa);
+  else if (const auto* og = std::get_if<Ogden>(&m))
+    std::snprintf(b, sizeof b, "Ogden, mu %.0f Pa, alpha %g%s, kappa %.0f Pa", og->shearModulus(), og->terms[0].alpha,
+                  og->terms.size() > 1 ? " (first of several terms)" : "", og->kappa);
   else
     std::snprintf(b, sizeof b, "%s", materialName(m).c_str());
   return b;
@@ -65,8 +69,14 @@ std::string modelledSummary(const RegistrationOptions& opt, int tets, const std:
   for (int l : meshLabels)
     if (!opt.voidLabels.count(static_cast<Label>(l))) m += " " + std::to_string(l);
   m += ", " + describe(opt.parenchyma);
-  for (const auto& [l, mat] : opt.materials)
-    if (meshLabels.count(l) && !opt.voidLabels.count(l)) m += "; label " + std::to_string(l) + ": " + describe(mat);
+  for (int l : meshLabels) {
+    const Label L = static_cast<Label>(l);
+    if (opt.voidLabels.count(L)) continue;
+    if (opt.materials.count(L)) m += "; label " + std::to_string(l) + ": " + describe(opt.materials.at(L));
+    else if (opt.relativeStiffness.count(L))
+      m += "; label " + std::to_string(l) + ": " + num(opt.relativeStiffness.at(L)) + "x stiffer, " +
+           describe(labelMaterial(opt, L));
+  }
   for (Label l : opt.voidLabels) m += "; label " + std::to_string(l) + ": void";
   m += std::string(opt.skullContact ? (opt.skullSurface == SkullSurface::Smoothed ? ", frictionless contact with the smoothed skull"
                                                                                    : ", frictionless skull contact")

@@ -107,7 +107,8 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     if (o.solver == RegistrationSolver::Newton && m.has("tolerance_mm"))
       m.fail("tolerance_mm", "is dynamic relaxation's error bound, not used by Newton (which iterates to its own residual tolerance): drop it");
     if (m.has("materials")) {
-      // Replaces the default per-label materials; unlisted labels get the parenchyma's.
+      // Replaces the default per-label materials; unlisted labels get the parenchyma's (times
+      // relative_stiffness).
       const auto& mats = m.value("materials");
       if (!mats.is_array()) m.fail("materials", "expected an array");
       o.materials.clear();
@@ -121,6 +122,7 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
         }
       }
     }
+    if (m.has("relative_stiffness")) o.relativeStiffness = parseLabelSizes(m, "relative_stiffness", "stiffness factor");
     if (m.has("parenchyma")) {
       nlohmann::json pj = m.value("parenchyma");
       if (!pj.is_object()) m.fail("parenchyma", "expected a material object");

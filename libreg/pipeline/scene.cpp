@@ -202,13 +202,14 @@ SceneMaterial parseSceneMaterial(const nlohmann::json& j, const std::string& whe
   return m;
 }
 
-std::map<Label, double> parseLabelSizes(JsonObject& o, const std::string& key) {
+std::map<Label, double> parseLabelSizes(JsonObject& o, const std::string& key, const std::string& what) {
   std::map<Label, double> out;
   if (!o.has(key)) return out;
   const auto& sizes = o.value(key);
-  if (!sizes.is_object()) o.fail(key, "expected {\"label\": size_mm, ...}");
+  if (!sizes.is_object()) o.fail(key, "expected {\"label\": " + what + ", ...}");
   for (const auto& [k, v] : sizes.items()) {
-    if (!v.is_number() || !(v.get<double>() > 0)) o.fail(key + "." + k, "expected a size > 0");
+    if (!v.is_number() || !(v.get<double>() > 0) || !std::isfinite(v.get<double>()))
+      o.fail(key + "." + k, "expected a finite " + what + " > 0");
     int l = 0;
     try {
       l = std::stoi(k);

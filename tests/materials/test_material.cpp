@@ -65,3 +65,19 @@ TEST(Material, SmallStrainModuliMatchReferenceTangent) {
   const auto k = smallStrainModuli(NeoHookean(1000, 30000));
   EXPECT_NEAR(k.pWave(), 30000 + 4000.0 / 3, 1e-9);
 }
+
+// scaledStiffness(m, k) is the same law k times stiffer: P_k(F) = k P(F) at every F (so ν,
+// exponents and the stress-strain shape are kept), and the small-strain moduli scale by k.
+TEST(Material, ScaledStiffnessScalesTheStressAtEveryDeformation) {
+  for (const Material& m : allMaterials()) {
+    const Material m3 = scaledStiffness(m, 3.0);
+    EXPECT_EQ(m3.index(), m.index()) << materialName(m);
+    for (const auto& [name, F] : testDeformations())
+      EXPECT_LT(relErr(firstPiola(m3, F), Eigen::Matrix3d(3.0 * firstPiola(m, F)), 100), 1e-12)
+          << materialName(m) << ", " << name;
+    EXPECT_NEAR(smallStrainModuli(m3).mu, 3.0 * smallStrainModuli(m).mu, 1e-9 * smallStrainModuli(m).mu);
+    EXPECT_NEAR(smallStrainModuli(m3).lambda, 3.0 * smallStrainModuli(m).lambda, 1e-9 * std::abs(smallStrainModuli(m).lambda));
+  }
+  EXPECT_THROW(scaledStiffness(allMaterials()[0], 0.0), std::exception);
+  EXPECT_THROW(scaledStiffness(allMaterials()[0], -1.0), std::exception);
+}

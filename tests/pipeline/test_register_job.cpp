@@ -471,6 +471,17 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   expectError("\"skull_spacing_mm\": 0", "model.skull_spacing_mm");
   expectError("\"materials\": [{\"labels\": [3], \"model\": \"neo-hookean\", \"E_Pa\": 900, \"nu\": 0.5}]", "materials[0]");
   expectError("\"parenchyma\": {\"model\": \"bimodular\", \"labels\": [1]}", "model.parenchyma");
+  expectError("\"relative_stiffness\": {\"3\": 0}", "model.relative_stiffness.3");
+  expectError("\"relative_stiffness\": [3]", "model.relative_stiffness");
+  // The tumour is the parenchyma's law 3× stiffer, whichever law that is; a label with its
+  // own material keeps it.
+  const RegistrationOptions bm = parse("\"parenchyma\": {\"model\": \"bimodular\", \"E_compression_Pa\": 1800, "
+                                       "\"E_extension_Pa\": 900, \"nu\": 0.49}, \"relative_stiffness\": {\"3\": 2, \"2\": 5}");
+  const Material tumour = labelMaterial(bm, 3);
+  ASSERT_TRUE(std::holds_alternative<Bimodular>(tumour));
+  EXPECT_NEAR(std::get<Bimodular>(tumour).muCompression, 2 * std::get<Bimodular>(bm.parenchyma).muCompression, 1e-9);
+  EXPECT_TRUE(std::holds_alternative<NeoHookean>(labelMaterial(bm, 2)));
+  EXPECT_TRUE(std::holds_alternative<Bimodular>(labelMaterial(bm, 1)));
   expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");
   // A void label must be meshed: checked when the job runs.
   RegistrationOptions bad = coarse();

@@ -11,6 +11,7 @@
 // Usage: bench_register --case DIR [--brainshift PATH] [--work DIR] [--csv FILE] [--md FILE]
 //        [--doc docs/benchmarks.md] [--plots DIR] [--only group,group] [--reference-mm H]
 //        [--mesh-sizes 6,5,4] (the mesh group's sizes; default 6, 5, 4, 3, 2.5, 2, 1.5)
+//        [--extra-args "ARGS"] (appended to every configuration's `register` line, split at spaces)
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -48,7 +49,7 @@ struct Config {
   std::vector<std::string> args;  // brainshift register flags beyond the case's inputs
   int threads = 2;                // OMP_NUM_THREADS
   double sizeMm = 4;              // --mesh-size-mm (for the table)
-  std::string element = "averaged-pressure", solver = "DR 0.01", material = "bimodular",
+  std::string element = "averaged-pressure", solver = "DR 0.01", material = "Ogden",
               structures = "all";  // for the table
 };
 
@@ -108,8 +109,9 @@ std::vector<Config> sweep(double referenceMm, const std::vector<double>& meshSiz
       c->solver = std::string(solver) == "newton" ? "Newton" : "DR 0.01";
       c->structures = smoothed ? "all, smoothed skull" : "all, no skull contact";
     }
-  add("material", "neo_hookean_4", {"--parenchyma", "neo-hookean"}, 4.0)->material = "neo-Hookean";
-  add("material", "ogden_4", {"--parenchyma", "ogden"}, 4.0)->material = "Ogden";
+  // Against the default (Ogden, the mesh group's 5 mm row), at the default size.
+  add("material", "neo_hookean_5", {"--parenchyma", "neo-hookean"}, 5.0)->material = "neo-Hookean";
+  add("material", "bimodular_5", {"--parenchyma", "bimodular"}, 5.0)->material = "bimodular";
   add("structures", "parenchyma_only_4", {"--ventricle-e", "0", "--tumour-stiffness", "1"}, 4.0)->structures =
       "parenchyma only";
   add("structures", "ventricles_soft_4", {"--tumour-stiffness", "1"}, 4.0)->structures = "+ ventricles soft";
@@ -181,6 +183,7 @@ int main(int argc, char** argv) {
   fs::path work = fs::temp_directory_path() / "brainshift_bench_register", csv = "bench_register.csv",
            md = "bench_register.md", doc, plots;
   std::set<std::string> only;
+  std::vector<std::string> extraArgs;  // appended to every register line (--extra-args)
   double referenceMm = 2.0;
   std::vector<double> meshSizes{6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5};
   for (int i = 1; i < argc; ++i) {
@@ -201,13 +204,17 @@ int main(int argc, char** argv) {
       meshSizes.clear();
       std::stringstream ss(next());
       for (std::string v; std::getline(ss, v, ',');) meshSizes.push_back(std::stod(v));
+    } else if (k == "--extra-args") {
+      std::stringstream ss(next());
+      for (std::string w; ss >> w;) extraArgs.push_back(w);
     } else if (k == "--only") {
       std::stringstream ss(next());
       for (std::string g; std::getline(ss, g, ',');) only.insert(g);
     } else {
       std::fprintf(stderr,
                    "usage: bench_register --case DIR [--brainshift PATH] [--work DIR] [--csv FILE] [--md FILE] "
-                   "[--doc docs/benchmarks.md] [--plots DIR] [--only group,...] [--reference-mm H] [--mesh-sizes 6,5,4]\n");
+                   "[--doc docs/benchmarks.md] [--plots DIR] [--only group,...] [--reference-mm H] [--mesh-sizes 6,5,4] "
+                   "[--extra-args \"ARGS\"]\n");
       return 2;
     }
   }
@@ -242,6 +249,7 @@ int main(int argc, char** argv) {
                                  "--out", out.string(),
                                  "--no-figures", "--quiet"};
       a.insert(a.end(), c.args.begin(), c.args.end());
+      a.insert(a.end(), extraArgs.begin(), extraArgs.end());
       const int rc = spawnTimed(a, c.threads, r.wallS, r.peakMb);
       if (fs::exists(out / "solve.json")) {
         const auto s = readJson(out / "solve.json");

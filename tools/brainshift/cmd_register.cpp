@@ -84,11 +84,11 @@ void addRegisterCommand(CLI::App& app) {
     RegistrationInputs in;
     RegistrationOptions o;
     std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation",
-                parenchyma = "bimodular", skullSurface = "faceted";
+                parenchyma = "ogden", skullSurface = "faceted";
     std::vector<int> voidLabels;
     std::vector<std::string> labelSizes;
     bool quiet = false, verbose = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
-    double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::materials)
+    double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::relativeStiffness, ::materials)
     CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr, *toleranceGiven = nullptr;
   };
   auto a = std::make_shared<Args>();
@@ -113,11 +113,11 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--skull-surface", a->skullSurface, "skull contact surface: faceted (preop outline) | smoothed (B-spline of its distance; needed by --solver newton)")->check(CLI::IsMember({"faceted", "smoothed"}))->capture_default_str();
   c->add_option("--skull-spacing-mm", a->o.skullSpacingMm, "smoothed skull: B-spline grid spacing, mm")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--fixed-inferior-mm", a->o.fixedInferiorMm, "fix the brainstem's exterior nodes this far above its lowest point, mm (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  a->tumourGiven = c->add_option("--tumour-stiffness", a->tumourStiffness, "tumour: bi-modular with the parenchyma's moduli × this")->check(CLI::PositiveNumber)->capture_default_str();
-  a->ventricleGiven = c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: bi-modular like the parenchyma")->check(CLI::NonNegativeNumber)->capture_default_str();
+  a->tumourGiven = c->add_option("--tumour-stiffness", a->tumourStiffness, "tumour: the parenchyma's material with every modulus × this")->check(CLI::PositiveNumber)->capture_default_str();
+  a->ventricleGiven = c->add_option("--ventricle-e", a->ventricleE, "ventricles: compressible neo-Hookean with this E, Pa (ν 0.1); 0: the parenchyma's material")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_option("--element", a->element, "element: averaged-pressure | linear | quadratic")->check(CLI::IsMember({"averaged-pressure", "linear", "quadratic"}))->capture_default_str();
   c->add_option("--solver", a->solver, "solver: dynamic-relaxation | newton")->check(CLI::IsMember({"dynamic-relaxation", "newton"}))->capture_default_str();
-  c->add_option("--parenchyma", a->parenchyma, "parenchyma material: bimodular (E 1800/900 Pa) | neo-hookean (E 3000 Pa) | ogden (E 1200 Pa, alpha -4.7); nu 0.49")->check(CLI::IsMember({"bimodular", "neo-hookean", "ogden"}))->capture_default_str();
+  c->add_option("--parenchyma", a->parenchyma, "parenchyma material: ogden (E 1200 Pa, alpha -4.7) | bimodular (E 1800/900 Pa) | neo-hookean (E 3000 Pa); nu 0.49")->check(CLI::IsMember({"bimodular", "neo-hookean", "ogden"}))->capture_default_str();
   c->add_option("--void-labels", a->voidLabels, "labels meshed but left out of the mechanics (fluid cavities), e.g. 2");
   c->add_option("--label-size", a->labelSizes, "per-label mesh size LABEL:MM, repeatable (e.g. --label-size 3:2.5 refines the tumour)");
   c->add_option("--refine-evidence-mm", a->o.evidenceRefineMm, "mesh this fine within 15 mm of the evidence, mm (0: off)")->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -155,7 +155,7 @@ void addRegisterCommand(CLI::App& app) {
                   : a->element == "quadratic" ? TetFormulation::Quadratic
                                               : TetFormulation::NodalAveragedPressure;
       if (a->parenchyma == "neo-hookean") o.parenchyma = NeoHookean::fromYoungPoisson(3000.0, 0.49);
-      if (a->parenchyma == "ogden") o.parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
+      if (a->parenchyma == "bimodular") o.parenchyma = Bimodular::fromYoungPoisson(1800.0, 900.0, 0.49);
       o.solver = a->solver == "newton" ? RegistrationSolver::Newton : RegistrationSolver::DynamicRelaxation;
       o.labelSizeMm = parseLabelSizes(a->labelSizes);
       for (int l : a->voidLabels) {
@@ -164,7 +164,7 @@ void addRegisterCommand(CLI::App& app) {
       }
       // Only flags actually given replace the library's default materials.
       if (a->tumourGiven->count())
-        o.materials[3] = Bimodular::fromYoungPoisson(1800 * a->tumourStiffness, 900 * a->tumourStiffness, 0.49);
+        o.relativeStiffness[3] = a->tumourStiffness;
       if (a->ventricleGiven->count()) {
         if (a->ventricleE > 0) o.materials[2] = NeoHookean::fromYoungPoisson(a->ventricleE, 0.1);
         else o.materials.erase(2);

@@ -32,7 +32,7 @@ struct RigidMotion {
   Eigen::Vector3d translationMm = Eigen::Vector3d::Zero();  ///< translation, mm
 };
 
-/// The truth model: finer than registration's (~4 mm, bi-modular), Ogden per label, skull contact.
+/// The truth model: finer than registration's (5 mm), Ogden per label, skull contact.
 struct TruthModelOptions {
   double meshSizeMm = 3.0;          ///< CGAL cell size of the brain mesh (labels 1–4), mm
   double parenchymaE = 1200.0;      ///< Ogden small-strain Young's modulus of parenchyma and brainstem, Pa

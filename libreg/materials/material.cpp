@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <type_traits>
 
@@ -57,7 +58,11 @@ Eigen::Matrix3d firstPiola(const Material& m, const Eigen::Matrix3d& F) {
 
 Material scaledStiffness(const Material& m, double k) {
   if (!(k > 0) || !std::isfinite(k))
-    throw InputError("scaledStiffness: k must be positive and finite (got " + std::to_string(k) + ")");
+  {
+    char b[96];
+    std::snprintf(b, sizeof b, "scaledStiffness: k must be positive and finite (got %g)", k);
+    throw InputError(b);
+  }
   auto scaled = [k](Ogden o) {
     for (auto& t : o.terms) t.mu *= k;
     return Ogden(o.terms, o.kappa * k);

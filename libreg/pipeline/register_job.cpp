@@ -118,6 +118,10 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
                      "\"smoothed\") or --no-contact (scene model.skull_contact: false): Newton does not converge with the "
                      "skull contact on the faceted preop brain outline");
   if (!(opt.skullSpacingMm > 0)) throw InputError("--skull-spacing-mm (scene model.skull_spacing_mm): must be > 0");
+  for (const auto& [l, k] : opt.relativeStiffness)
+    if (!(k > 0) || !std::isfinite(k))
+      throw InputError("relative stiffness of label " + std::to_string(l) +
+                       " (--tumour-stiffness, scene model.relative_stiffness): must be positive and finite");
 
   // --- read ------------------------------------------------------------------------
   auto t = begin("read");

@@ -61,7 +61,7 @@ struct RegistrationOptions {
   std::map<Label, double> relativeStiffness{{3, 3.0}};
   /// Material of meshed labels not in `materials`: Ogden, the seed's brain law (E 1200 Pa,
   /// α = −4.7, ν 0.49). On all five synthetic presets it beats the bi-modular law on the worst
-  /// COG error and the field p95 for ≤ 13 % more time (docs/benchmarks.md, "Material").
+  /// COG error and the field p95 for 0–0.27 s more (docs/benchmarks.md, "Material").
   Material parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
   /// Meshed labels left out of the mechanics (fluid-filled cavities, e.g. ventricles as
   /// voids): their walls move freely, and their inner nodes follow the walls by harmonic

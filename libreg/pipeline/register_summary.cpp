@@ -73,7 +73,7 @@ std::string modelledSummary(const RegistrationOptions& opt, int tets, const std:
     const Label L = static_cast<Label>(l);
     if (opt.voidLabels.count(L)) continue;
     if (opt.materials.count(L)) m += "; label " + std::to_string(l) + ": " + describe(opt.materials.at(L));
-    else if (opt.relativeStiffness.count(L))
+    else if (opt.relativeStiffness.count(L) && opt.relativeStiffness.at(L) != 1.0)
       m += "; label " + std::to_string(l) + ": " + num(opt.relativeStiffness.at(L)) + "x stiffer, " +
            describe(labelMaterial(opt, L));
   }

@@ -122,11 +122,19 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
         }
       }
     }
-    if (m.has("relative_stiffness")) o.relativeStiffness = parseLabelSizes(m, "relative_stiffness", "stiffness factor");
+    if (m.has("relative_stiffness")) {
+      // Replaces the default map ({} = none); a label with its own material would ignore it.
+      o.relativeStiffness = parseLabelSizes(m, "relative_stiffness", "stiffness factor");
+      for (const auto& [l, k] : o.relativeStiffness)
+        if (o.materials.count(l))
+          m.fail("relative_stiffness." + std::to_string(l),
+                 "label " + std::to_string(l) +
+                     " has its own material (model.materials; by default the ventricles, label 2, are neo-Hookean)");
+    }
     if (m.has("parenchyma")) {
       nlohmann::json pj = m.value("parenchyma");
       if (!pj.is_object()) m.fail("parenchyma", "expected a material object");
-      if (pj.contains("labels")) m.fail("parenchyma", "takes no 'labels' (it applies to every label without a material)");
+      if (pj.contains("labels")) m.fail("parenchyma", "takes no 'labels' (it applies, times relative_stiffness, to every label without a material)");
       pj["labels"] = {0};
       o.parenchyma = parseSceneMaterial(pj, m.path("parenchyma")).material;
     }

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "fd_check.h"
+#include "core/error.h"
 #include "materials/material.h"
 
 using namespace brainshift;
@@ -78,6 +80,20 @@ TEST(Material, ScaledStiffnessScalesTheStressAtEveryDeformation) {
     EXPECT_NEAR(smallStrainModuli(m3).mu, 3.0 * smallStrainModuli(m).mu, 1e-9 * smallStrainModuli(m).mu);
     EXPECT_NEAR(smallStrainModuli(m3).lambda, 3.0 * smallStrainModuli(m).lambda, 1e-9 * std::abs(smallStrainModuli(m).lambda));
   }
-  EXPECT_THROW(scaledStiffness(allMaterials()[0], 0.0), std::exception);
-  EXPECT_THROW(scaledStiffness(allMaterials()[0], -1.0), std::exception);
+  // Two terms, one with a negative μ; and a relaxation spectrum unlike the default one.
+  const Material two = Ogden({{500.0, -4.7}, {-80.0, 2.0}}, 30000.0);
+  for (const auto& [name, F] : testDeformations())
+    EXPECT_LT(relErr(firstPiola(scaledStiffness(two, 2.5), F), Eigen::Matrix3d(2.5 * firstPiola(two, F)), 100), 1e-12)
+        << "two-term Ogden, " << name;
+  const OgdenViscoelastic ve(Ogden({{842.0, -4.7}}, 40000.0), {{0.2, 3.0}, {0.1, 30.0}, {0.3, 300.0}});
+  const Material scaled = scaledStiffness(ve, 3.0);
+  const auto& ve3 = std::get<OgdenViscoelastic>(scaled);
+  ASSERT_EQ(ve3.prony.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(ve3.prony[i].g, ve.prony[i].g);
+    EXPECT_EQ(ve3.prony[i].tau, ve.prony[i].tau);
+  }
+  EXPECT_NEAR(ve3.elastic.kappa, 3 * 40000.0, 1e-6);
+  for (double k : {0.0, -1.0, std::nan(""), HUGE_VAL})
+    EXPECT_THROW(scaledStiffness(allMaterials()[0], k), InputError) << k;
 }

@@ -259,7 +259,8 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
       o.solver = RegistrationSolver::Newton;
       o.element = TetFormulation::Linear;
       o.parenchyma = NeoHookean::fromYoungPoisson(1000, 0.45);
-      o.materials.clear();
+      o.materials.clear();  // one material everywhere
+      o.relativeStiffness.clear();
       break;
     case 2: o.element = TetFormulation::Quadratic; break;
     case 3: o.element = TetFormulation::Linear; o.parenchyma = NeoHookean::fromYoungPoisson(1000, 0.45); break;
@@ -476,12 +477,17 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   // The tumour is the parenchyma's law 3× stiffer, whichever law that is; a label with its
   // own material keeps it.
   const RegistrationOptions bm = parse("\"parenchyma\": {\"model\": \"bimodular\", \"E_compression_Pa\": 1800, "
-                                       "\"E_extension_Pa\": 900, \"nu\": 0.49}, \"relative_stiffness\": {\"3\": 2, \"2\": 5}");
+                                       "\"E_extension_Pa\": 900, \"nu\": 0.49}, \"relative_stiffness\": {\"3\": 2}");
   const Material tumour = labelMaterial(bm, 3);
   ASSERT_TRUE(std::holds_alternative<Bimodular>(tumour));
   EXPECT_NEAR(std::get<Bimodular>(tumour).muCompression, 2 * std::get<Bimodular>(bm.parenchyma).muCompression, 1e-9);
   EXPECT_TRUE(std::holds_alternative<NeoHookean>(labelMaterial(bm, 2)));
   EXPECT_TRUE(std::holds_alternative<Bimodular>(labelMaterial(bm, 1)));
+  // A factor for a label that has its own material would be ignored: refused, naming it.
+  expectError("\"relative_stiffness\": {\"2\": 5}", "model.relative_stiffness.2");
+  // `materials` without the tumour keeps its default 3x (the two keys are independent).
+  const RegistrationOptions mats = parse("\"materials\": [{\"labels\": [2], \"model\": \"neo-hookean\", \"E_Pa\": 50, \"nu\": 0.1}]");
+  EXPECT_NEAR(smallStrainModuli(labelMaterial(mats, 3)).mu, 3 * smallStrainModuli(mats.parenchyma).mu, 1e-9);
   expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");
   // A void label must be meshed: checked when the job runs.
   RegistrationOptions bad = coarse();

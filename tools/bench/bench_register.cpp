@@ -3,7 +3,9 @@
 // DR tolerance and Newton, parenchyma material, structures modelled, 1 vs 2 threads — each
 // run as its own process (wall time per stage from its report, peak memory from wait4),
 // scored against the case's truth with the same metrics as the elastix comparison
-// (case_metrics.h) and against a converged fine-mesh reference run.
+// (case_metrics.h) and against a converged fine-mesh reference run. The `peer` group runs
+// elastix + transformix (tools/bench/elastix/bspline_ncc.txt, as bench_elastix does) on the
+// same pair in the same run, scored the same way, with its ratios to register's default.
 // Writes CSV, a Markdown table (also into docs/benchmarks.md between the markers
 // <!-- bench_register:begin --> and <!-- bench_register:end --> when --doc is given) and
 // PNG plots (tools/bench/plot_bench_register.py, Debian's python3-matplotlib).
@@ -11,7 +13,10 @@
 // Usage: bench_register --case DIR [--brainshift PATH] [--work DIR] [--csv FILE] [--md FILE]
 //        [--doc docs/benchmarks.md] [--plots DIR] [--only group,group] [--reference-mm H]
 //        [--mesh-sizes 6,5,4] (the mesh group's sizes; default 6, 5, 4, 3, 2.5, 2, 1.5)
-//        [--extra-args "ARGS"] (appended to every configuration's `register` line, split at spaces)
+//        [--extra-args "ARGS"] (appended to every configuration's `register` line, split at spaces;
+//        an option a configuration already sets, e.g. --mesh-size-mm, makes that run fail)
+//        [--elastix BIN] [--transformix BIN] (the peer group's programs; looked up on PATH, as is
+//        a --brainshift without a slash; no elastix: the peer row is left out with a note)
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -51,7 +56,12 @@ struct Config {
   double sizeMm = 4;              // --mesh-size-mm (for the table)
   std::string element = "averaged-pressure", solver = "DR 0.01", material = "Ogden",
               structures = "all";  // for the table
+  std::string label;              // the table's configuration text when not a register run (peer)
 };
+
+// The sweep row that is `register` with every default (RegistrationOptions: 5 mm), for the
+// peer's ratios.
+constexpr const char* kDefaultRun = "mesh_5";
 
 struct Run {
   Config c;
@@ -120,6 +130,14 @@ std::vector<Config> sweep(double referenceMm, const std::vector<double>& meshSiz
   add("structures", "ventricles_void_tumour_4", {"--void-labels", "2"}, 4.0)->structures = "+ ventricles void + tumour";
   auto* one = add("threads", "threads1_4", {}, 4.0);
   one->threads = 1;
+  Config peer;
+  peer.group = "peer";
+  peer.name = "elastix_ncc";
+  peer.label = "elastix B-spline, normalised correlation, 15 mm grid (bspline_ncc.txt) + transformix";
+  peer.args = {(fs::path(BRAINSHIFT_SOURCE_DIR) / "tools/bench/elastix/bspline_ncc.txt").string()};
+  peer.material = peer.structures = peer.element = peer.solver = "";
+  peer.sizeMm = NAN;
+  v.push_back(peer);
   return v;
 }
 
@@ -139,7 +157,10 @@ int spawnTimed(const std::vector<std::string>& argv, int threads, double& wallS,
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);  // the COG table: we read report.json
   const auto t0 = std::chrono::steady_clock::now();
   pid_t pid = 0;
-  if (posix_spawn(&pid, a[0], &fa, nullptr, a.data(), e.data()) != 0) throw InputError(argv[0] + ": cannot run");
+  if (posix_spawnp(&pid, a[0], &fa, nullptr, a.data(), e.data()) != 0) {
+    posix_spawn_file_actions_destroy(&fa);
+    throw InputError(argv[0] + ": cannot run (not installed, or not on PATH?)");
+  }
   posix_spawn_file_actions_destroy(&fa);
   int status = 0;
   rusage ru{};
@@ -176,6 +197,48 @@ const bench::StructureMetrics* structure(const bench::CaseMetrics& m, const std:
   return nullptr;
 }
 
+// The peer: elastix (fixed = intraop T1, moving = preop T1, parameter file c.args[0]) then
+// transformix -def all, each its own timed process; the stages are their wall times plus
+// reading the field. transformix's deformationField (T(x) − x on the intraop grid) is already
+// a resampling field in brainshift's convention. Returns the field; sets r.ok and r.status.
+// Throws InputError when elastix cannot be started (not installed).
+DisplacementImage runPeer(const Config& c, const fs::path& caseDir, const fs::path& out, const std::string& elastix,
+                          const std::string& transformix, Run& r) {
+  const fs::path tout = out / "transformix";
+  fs::create_directories(tout);
+  double wall = 0, peak = 0;
+  int rc = spawnTimed({elastix, "-f", (caseDir / "intraop_t1.nrrd").string(), "-m",
+                       (caseDir / "preop_t1.nrrd").string(), "-p", c.args.at(0), "-out", out.string(), "-threads",
+                       std::to_string(c.threads)},
+                      c.threads, wall, peak);
+  r.stage["elastix"] = wall;
+  r.wallS = wall;
+  r.peakMb = peak;
+  if (rc == 0) {
+    rc = spawnTimed({transformix, "-def", "all", "-tp", (out / "TransformParameters.0.txt").string(), "-out",
+                     tout.string(), "-threads", std::to_string(c.threads)},
+                    c.threads, wall, peak);
+    r.stage["transformix"] = wall;
+    r.wallS += wall;
+    r.peakMb = std::max(r.peakMb, peak);
+  }
+  if (rc != 0) {
+    r.status = "exit " + std::to_string(rc) + " (log in " + out.string() + ")";
+    return {};
+  }
+  for (const auto& e : fs::directory_iterator(tout))
+    if (e.path().stem() == "deformationField") {  // the bench's read, not elastix's work: not timed
+      DisplacementImage field = readDisplacementField(e.path());
+      r.ok = true;
+      r.status = "done";
+      return field;
+    }
+  r.status = "no deformationField in " + tout.string();
+  return {};
+}
+
+std::string orDash(double v, const char* fmt) { return std::isnan(v) ? std::string("—") : str(v, fmt); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,6 +247,7 @@ int main(int argc, char** argv) {
            md = "bench_register.md", doc, plots;
   std::set<std::string> only;
   std::vector<std::string> extraArgs;  // appended to every register line (--extra-args)
+  std::string elastixBin = "elastix", transformixBin = "transformix";
   double referenceMm = 2.0;
   std::vector<double> meshSizes{6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5};
   for (int i = 1; i < argc; ++i) {
@@ -204,6 +268,10 @@ int main(int argc, char** argv) {
       meshSizes.clear();
       std::stringstream ss(next());
       for (std::string v; std::getline(ss, v, ',');) meshSizes.push_back(std::stod(v));
+    } else if (k == "--elastix") {
+      elastixBin = next();
+    } else if (k == "--transformix") {
+      transformixBin = next();
     } else if (k == "--extra-args") {
       std::stringstream ss(next());
       for (std::string w; ss >> w;) extraArgs.push_back(w);
@@ -214,7 +282,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: bench_register --case DIR [--brainshift PATH] [--work DIR] [--csv FILE] [--md FILE] "
                    "[--doc docs/benchmarks.md] [--plots DIR] [--only group,...] [--reference-mm H] [--mesh-sizes 6,5,4] "
-                   "[--extra-args \"ARGS\"]\n");
+                   "[--extra-args \"ARGS\"] [--elastix BIN] [--transformix BIN]\n");
       return 2;
     }
   }
@@ -239,6 +307,29 @@ int main(int argc, char** argv) {
       r.c = c;
       const fs::path out = work / c.name;
       fs::remove_all(out);
+      if (c.group == "peer") {
+        try {
+          const DisplacementImage field = runPeer(c, caseDir, out, elastixBin, transformixBin, r);
+          if (r.ok) {
+            r.m = bench::scoreField(truth, field, c.name);
+            if (haveReference) std::tie(r.refMeanMm, r.refP95Mm) = fieldDifference(truth, field, reference);
+          }
+        } catch (const InputError& e) {  // elastix missing: leave the row out, keep the sweep
+          std::fprintf(stderr, "peer left out: %s\n", e.what());
+          continue;
+        } catch (const std::exception& e) {  // a bad elastix output must not lose the sweep
+          r.ok = false;
+          r.status = std::string("failed: ") + e.what();
+        }
+        const auto* tu = structure(r.m, "tumour");
+        const auto* ve = structure(r.m, "ventricles");
+        std::printf("%-26s %6d %8s %6s %7s %7.2f %7.0f %7.2f %7.2f %7.2f %7.3f %s\n", c.name.c_str(), c.threads, "-",
+                    "-", "-", r.totalSeconds(), r.peakMb, tu ? tu->cogErrorVsTruthMm : NAN,
+                    ve ? ve->cogErrorVsTruthMm : NAN, r.m.fieldErrorP95Mm, r.refP95Mm, r.ok ? "" : r.status.c_str());
+        std::fflush(stdout);
+        runs.push_back(r);
+        continue;
+      }
       std::vector<std::string> a{brainshift.string(),
                                  "register",
                                  "--preop", (caseDir / "preop_t1.nrrd").string(),
@@ -315,18 +406,50 @@ int main(int argc, char** argv) {
       const double total = r.totalSeconds();
       const auto* tu = structure(r.m, "tumour");
       const auto* ve = structure(r.m, "ventricles");
-      t << "| " << r.c.group << " | " << str(r.c.sizeMm) << " mm, " << r.c.element << ", " << r.c.solver << ", "
-        << r.c.material << ", " << r.c.structures << " | " << r.c.threads << " | " << r.tets << " | " << r.iterations
+      const std::string config = !r.c.label.empty() ? r.c.label
+                                                     : str(r.c.sizeMm) + " mm, " + r.c.element + ", " + r.c.solver + ", " +
+                                                           r.c.material + ", " + r.c.structures;
+      t << "| " << r.c.group << " | " << config << " | " << r.c.threads << " | "
+        << (r.tets ? std::to_string(r.tets) : "—") << " | " << (r.iterations ? std::to_string(r.iterations) : "—")
         << " | ";
       if (!r.ok) {
         t << "| | | " << str(r.peakMb, "%.0f") << " | " << r.status << " | | | | |\n";
         continue;
       }
-      t << str(r.stage.at("mesh"), "%.2f") << " | " << str(r.stage.at("solve"), "%.2f") << " | " << str(total, "%.2f")
+      auto st = [&](const char* k) { return r.stage.count(k) ? r.stage.at(k) : NAN; };
+      t << orDash(st("mesh"), "%.2f") << " | " << orDash(st("solve"), "%.2f") << " | " << str(total, "%.2f")
         << " | " << str(r.peakMb, "%.0f") << " | " << str(tu ? tu->cogErrorVsTruthMm : NAN, "%.3f") << " | "
         << str(ve ? ve->cogErrorVsTruthMm : NAN, "%.3f") << " | " << str(ve ? ve->hausdorff95Mm : NAN, "%.2f")
         << " | " << str(r.m.fieldErrorMeanMm, "%.3f") << " / " << str(r.m.fieldErrorP95Mm, "%.3f") << " | "
         << (r.c.group == "reference" ? std::string("—") : str(r.refP95Mm, "%.3f")) << " |\n";
+    }
+    // The peer against register's default, from this run.
+    const Run *def = nullptr, *peer = nullptr;
+    for (const Run& r : runs) {
+      if (r.ok && r.c.name == kDefaultRun) def = &r;
+      if (r.ok && r.c.group == "peer") peer = &r;
+    }
+    if (!extraArgs.empty()) {
+      t << "\nEvery `register` row ran with the extra arguments `";
+      for (std::size_t i = 0; i < extraArgs.size(); ++i) t << (i ? " " : "") << extraArgs[i];
+      t << "` (the table's labels do not show them).\n";
+    }
+    if (peer && !def)
+      std::fprintf(stderr, "no %s row (give --mesh-sizes with 5 and the mesh group): no peer ratio line\n", kDefaultRun);
+    if (def && peer) {
+      auto cog = [](const Run& r, const char* name, bool observed) {
+        const auto* s = structure(r.m, name);
+        return s ? (observed ? s->cogErrorVsObservedMm : s->cogErrorVsTruthMm) : NAN;
+      };
+      t << "\n**Peer, same run:** elastix + transformix " << str(peer->wallS, "%.2f") << " s against `register`'s default ("
+        << kDefaultRun << ") " << str(def->wallS, "%.2f") << " s, process wall times: **" << str(peer->wallS / def->wallS, "%.2f")
+        << "×**. COG error against the truth-warped labels, brainshift / elastix: tumour " << str(cog(*def, "tumour", false), "%.3f")
+        << " / " << str(cog(*peer, "tumour", false), "%.3f") << " mm, ventricles " << str(cog(*def, "ventricles", false), "%.3f")
+        << " / " << str(cog(*peer, "ventricles", false), "%.3f") << " mm; against the observed labelmap: tumour "
+        << str(cog(*def, "tumour", true), "%.3f") << " / " << str(cog(*peer, "tumour", true), "%.3f") << " mm, ventricles "
+        << str(cog(*def, "ventricles", true), "%.3f") << " / " << str(cog(*peer, "ventricles", true), "%.3f")
+        << " mm. Field error mean " << str(def->m.fieldErrorMeanMm, "%.3f") << " / " << str(peer->m.fieldErrorMeanMm, "%.3f")
+        << " mm, landmark TRE mean " << str(def->m.tre.meanMm, "%.2f") << " / " << str(peer->m.tre.meanMm, "%.2f") << " mm.\n";
     }
     writeAtomically(md, [&](const fs::path& tmp) { std::ofstream(tmp) << t.str(); });
     if (!doc.empty()) {

@@ -5,7 +5,8 @@ usage: plot_bench_register.py bench_register.csv OUTDIR
 
 Writes
   bench_register_pareto.png   total time vs error (COG error of tumour/ventricles, field p95)
-                              with the Pareto front of each marked;
+                              with the Pareto front of brainshift's runs marked (the peer,
+                              elastix, is plotted but not part of the front);
   bench_register_scaling.png  solve and warp time vs tets, log-log, fitted exponents;
   bench_register_threads.png  stage times with 1 and 2 threads.
 """
@@ -28,7 +29,7 @@ def rows(path):
                 r["total_s"] = float(r["total_s"])
             except ValueError:
                 continue
-            if math.isnan(r["total_s"]):
+            if math.isnan(r["total_s"]) or r["total_s"] <= 0:
                 continue
             for k in ("tets", "solve_s", "warp_s", "mesh_s", "tumour_cog_err_mm", "ventricles_cog_err_mm",
                       "field_err_p95_mm", "threads", "read_s", "setup_s", "write_s", "report_s"):
@@ -58,16 +59,16 @@ def main():
                            (axes[1], "field_err_p95_mm", "95th-percentile displacement error in the brain (mm)")):
         def err(r):
             return max(r["tumour_cog_err_mm"], r["ventricles_cog_err_mm"]) if key == "cog" else r[key]
-        pts = [(r["total_s"], err(r)) for r in rs]
+        pts = [(r["total_s"], err(r)) for r in rs if r["group"] != "peer"]
         for g in groups:
             sel = [(r["total_s"], err(r)) for r in rs if r["group"] == g]
             ax.scatter([p[0] for p in sel], [p[1] for p in sel], marker=markers[g], s=40, label=g)
-        for r, p in zip(rs, pts):
-            ax.annotate(r["name"], p, fontsize=6, xytext=(3, 3), textcoords="offset points")
+        for r in rs:
+            ax.annotate(r["name"], (r["total_s"], err(r)), fontsize=6, xytext=(3, 3), textcoords="offset points")
         front = pareto(pts)
         ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "k--", lw=1, label="Pareto front")
         ax.set_xscale("log")
-        ax.set_xlabel("register end to end (s, 2 threads)")
+        ax.set_xlabel("end to end (s, 2 threads; peer: elastix + transformix)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)

@@ -8,7 +8,6 @@
 #include "progress_bar.h"
 #include "materials/bimodular.h"
 #include "materials/neo_hookean.h"
-#include "materials/ogden.h"
 #include "pipeline/register_job.h"
 #include "pipeline/registration_scene.h"
 

@@ -98,7 +98,21 @@ std::vector<Config> sweep(double referenceMm, const std::vector<double>& meshSiz
     return &v.back();
   };
   add("reference", "reference", {"--tolerance-mm", "0.002"}, referenceMm)->solver = "DR 0.002";
-  for (double s : meshSizes) add("mesh", "mesh_" + str(s), {}, s);
+  // The peer runs right after register's default row, so that the host's drift over the
+  // sweep weighs little on their ratio.
+  Config peer;
+  peer.group = "peer";
+  peer.name = "elastix_ncc";
+  peer.label = "elastix B-spline, normalised correlation, 15 mm grid (bspline_ncc.txt) + transformix";
+  peer.args = {(fs::path(BRAINSHIFT_SOURCE_DIR) / "tools/bench/elastix/bspline_ncc.txt").string()};
+  peer.material = peer.structures = peer.element = peer.solver = "";
+  peer.sizeMm = NAN;
+  bool peerAdded = false;
+  for (double s : meshSizes) {
+    add("mesh", "mesh_" + str(s), {}, s);
+    if (v.back().name == kDefaultRun) v.push_back(peer), peerAdded = true;
+  }
+  if (!peerAdded) v.push_back(peer);
   for (double s : {6.0, 4.0}) {
     auto* c = add("refine", "refine_" + str(s) + "_2.5", {"--refine-evidence-mm", "2.5"}, s);
     c->element = "averaged-pressure, 2.5 mm at the craniotomy";
@@ -130,14 +144,6 @@ std::vector<Config> sweep(double referenceMm, const std::vector<double>& meshSiz
   add("structures", "ventricles_void_tumour_4", {"--void-labels", "2"}, 4.0)->structures = "+ ventricles void + tumour";
   auto* one = add("threads", "threads1_4", {}, 4.0);
   one->threads = 1;
-  Config peer;
-  peer.group = "peer";
-  peer.name = "elastix_ncc";
-  peer.label = "elastix B-spline, normalised correlation, 15 mm grid (bspline_ncc.txt) + transformix";
-  peer.args = {(fs::path(BRAINSHIFT_SOURCE_DIR) / "tools/bench/elastix/bspline_ncc.txt").string()};
-  peer.material = peer.structures = peer.element = peer.solver = "";
-  peer.sizeMm = NAN;
-  v.push_back(peer);
   return v;
 }
 

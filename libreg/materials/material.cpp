@@ -57,8 +57,7 @@ Eigen::Matrix3d firstPiola(const Material& m, const Eigen::Matrix3d& F) {
 }
 
 Material scaledStiffness(const Material& m, double k) {
-  if (!(k > 0) || !std::isfinite(k))
-  {
+  if (!(k > 0) || !std::isfinite(k)) {
     char b[96];
     std::snprintf(b, sizeof b, "scaledStiffness: k must be positive and finite (got %g)", k);
     throw InputError(b);

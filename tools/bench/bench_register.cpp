@@ -204,8 +204,8 @@ const bench::StructureMetrics* structure(const bench::CaseMetrics& m, const std:
 }
 
 // The peer: elastix (fixed = intraop T1, moving = preop T1, parameter file c.args[0]) then
-// transformix -def all, each its own timed process; the stages are their wall times plus
-// reading the field. transformix's deformationField (T(x) − x on the intraop grid) is already
+// transformix -def all, each its own timed process; the stages are their wall times (the
+// bench's own read of the field is not timed). transformix's deformationField (T(x) − x on the intraop grid) is already
 // a resampling field in brainshift's convention. Returns the field; sets r.ok and r.status.
 // Throws InputError when elastix cannot be started (not installed).
 DisplacementImage runPeer(const Config& c, const fs::path& caseDir, const fs::path& out, const std::string& elastix,

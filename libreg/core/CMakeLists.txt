@@ -1,5 +1,6 @@
 add_library(reg_core STATIC
   atomic_write.cpp
+  available_memory.cpp
   morton.cpp
   node_selection.cpp
   tet_mesh.cpp)

@@ -73,6 +73,9 @@ void computeBoundaryFacets(TetMesh& mesh) {
   }
 }
 
+// The element loops gather u and scatter f by node id, so their memory traffic depends on
+// how far apart a tet's node ids are; a mesher's own numbering (CGAL's) scatters neighbours
+// across the arrays and makes every force pass measurably slower (docs/benchmarks.md).
 void sortNodesSpatially(TetMesh& mesh) {
   const std::vector<std::uint64_t> key = mortonKeys(mesh.X);
   std::vector<int> order(key.size());

@@ -25,10 +25,9 @@ double tetVolume(const TetMesh& mesh, int t);
 /// label). Interface faces appear once, owned by the tet with the smaller label.
 void computeBoundaryFacets(TetMesh& mesh);
 
-/// Renumbers the nodes along a Morton curve of their positions (tets and facets follow;
-/// geometry, labels and element order unchanged). Meshers call it because the element
-/// loops gather and scatter by node id: on the 65k-tet phantom, CGAL's numbering made a
-/// force pass ~30 % slower (docs/benchmarks.md).
+/// Renumbers the nodes along a Morton curve of their positions (core/morton.h), so that
+/// nodes close in space get close ids; tets and facets follow, geometry, labels and element
+/// order are unchanged. The meshers call it on every mesh they return.
 void sortNodesSpatially(TetMesh& mesh);
 
 }  // namespace brainshift

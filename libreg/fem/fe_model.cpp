@@ -49,6 +49,7 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
   d->formulation = options.formulation;
   d->regionsIn = regions;
   const int M = mesh.tetCount();
+  // Automatic thread count: one per 8000 tets, because small meshes run faster on one thread.
   d->threads = options.threads > 0 ? options.threads : std::clamp(M / 8000, 1, omp_get_max_threads());
   if (mesh.labels.size() != M) throw InputError("mesh: labels must have one entry per tet");
   if (M == 0) throw InputError("mesh: no tets");

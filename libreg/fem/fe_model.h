@@ -29,8 +29,8 @@ struct RegionMaterial {
 /// Options of FeModel.
 struct FeModelOptions {
   TetFormulation formulation = TetFormulation::NodalAveragedPressure;  ///< element formulation
-  int threads = 0;  ///< OpenMP threads for element loops; 0 = automatic (one per 8000 tets, at most
-                    ///< omp_get_max_threads(): small meshes are faster on one thread)
+  int threads = 0;  ///< OpenMP threads for element loops; 0 = automatic: one per 8000 tets, at least
+                    ///< 1, at most omp_get_max_threads()
 };
 
 /// Outcome of an internal-force evaluation.
@@ -51,9 +51,9 @@ struct ForceWorkspace {
 
 /// Element bounds of the last stiffnessBound evaluation, kept for re-checks.
 struct StiffnessBoundCache {
-  /// Re-evaluate a tet when an entry of F moved by more than this (0.03: at the phantom's
-  /// re-checks 10–90 % of the tets move by more than 0.01, and the cache saved little);
-  /// negative: every tet, every call.
+  /// Largest change of an entry of F (dimensionless) since a linear tet's last evaluation
+  /// up to which it keeps its cached bound; beyond it the tet is re-evaluated. The kept
+  /// bound lags the deformation by at most this change of F. Negative: every tet, every call.
   double tolerance = 0.03;
   std::vector<double> F;    ///< 9 per element (kernel order): F at the last evaluation; empty = none yet
   std::vector<double> bound;  ///< per element (kernel order): the bound evaluated there

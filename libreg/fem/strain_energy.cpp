@@ -166,6 +166,9 @@ void FeModel::stiffnessBound(const Eigen::Matrix3Xd& u, Eigen::VectorXd& out, St
       if (cached) {
         double moved = 0;
         for (int c = 0; c < 9; ++c) moved = std::max(moved, std::abs(F.data()[c] - Fc[c]));
+        // The default tolerance (0.03, fe_model.h) is not tighter because on the phantom,
+        // between the solver's re-checks, many tets move by more than 0.01 in F: a tighter
+        // one re-evaluates most of them and the cache saves little.
         if (moved <= cache.tolerance) {
           out[d.schedule.order[k]] = cache.bound[k];
           continue;

@@ -202,6 +202,10 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   clock = Clock::now();
   if (opt.lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, P::time_limit = 0);
   if (opt.odt) CGAL::odt_optimize_mesh_3(c3t3, domain, P::time_limit = 0);
+  // sliverBoundDeg defaults to 7° rather than 10°: perturbation keeps trying until it gives
+  // up where the bound is out of reach, as 10° can be at registration mesh sizes, so the
+  // higher target costs optimisation time without better registration (docs/benchmarks.md,
+  // "Meshing").
   if (opt.perturb) CGAL::perturb_mesh_3(c3t3, domain, P::sliver_bound = opt.sliverBoundDeg);
   if (opt.exude) CGAL::exude_mesh_3(c3t3, P::sliver_bound = opt.sliverBoundDeg);
   tm.optimise = since(clock);

@@ -29,10 +29,9 @@ struct ImageMeshOptions {
   bool exude = true;                       ///< sliver exudation after refinement
   bool odt = false;                        ///< ODT smoothing (slower)
   bool lloyd = false;                      ///< Lloyd smoothing (slower)
-  /// perturb/exude target: smallest dihedral angle to reach, degrees. 7 rather than 10:
-  /// perturbation runs until it gives up where 10° is out of reach (7.4° at 4.7 mm), and
-  /// optimising took 0.10–0.46 s instead of 0.36–1.07 s from 6 to 3 mm, with the same
-  /// registration errors within 0.02 mm (docs/benchmarks.md, "Meshing").
+  /// perturb/exude target (CGAL sliver_bound): smallest dihedral angle they try to reach,
+  /// degrees. A target, not a guarantee: where it is out of reach perturbation runs until
+  /// it gives up, and the mesh's smallest angle (MeshQuality::minDihedralDeg) stays below it.
   double sliverBoundDeg = 7.0;
 };
 

@@ -8,6 +8,8 @@
 
 namespace brainshift::detail {
 
+// Why advise at all: on virtual machines a first-touch fault of a 4 KiB page is expensive
+// enough that allocating a full-size displacement field took longer than filling it.
 void adviseHugePages(void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;

@@ -1,8 +1,7 @@
 #pragma once
-// Internal to the warp layer: big zero-filled buffers backed by transparent huge pages.
-// On virtual machines a first-touch 4 KiB page fault can cost tens of µs, which made
-// allocating a 256³ field (200 MB) slower than filling it; with THP in `madvise` mode
-// (Debian's default) the kernel uses 2 MiB pages only for ranges advised so.
+// Internal to the warp layer: big zero-filled buffers backed by transparent huge pages
+// (where granted, one first-touch page fault per 2 MiB instead of per 4 KiB). With THP in
+// `madvise` mode (Debian's default) the kernel uses 2 MiB pages only for ranges advised so.
 #include <cstddef>
 #include <vector>
 

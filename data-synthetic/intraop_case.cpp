@@ -3,20 +3,18 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <random>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "warp/mesh_warp.h"
 #include "warp/resample.h"
 
 namespace brainshift {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Number of sub-slices per intraop slice: odd, so that one sub-slice sits at the slice centre.
 int subSlices(double sliceSpacing, double preopSpacing) {
@@ -225,7 +223,7 @@ IntraopCase makeIntraopCase(const PhantomOptions& po, const PhantomCase& preop, 
   ic.truth = solveTruth(preop.labels, o);
   const TruthSolution& truth = ic.truth;
   ic.timings.mesh = truth.meshSeconds;
-  ic.timings.solve = since(t0) - truth.meshSeconds;
+  ic.timings.solve = secondsSince(t0) - truth.meshSeconds;
 
   // Warp on the fine intraop grid.
   const auto t1 = Clock::now();
@@ -241,7 +239,7 @@ IntraopCase makeIntraopCase(const PhantomOptions& po, const PhantomCase& preop, 
   cleanOptions.noiseSigma = 0;  // the intraop scan gets its own noise
   const PhantomCase clean = makePhantom(cleanOptions);
   ScalarImage t1Fine = resampleImage(clean.t1, cov.field, Interpolation::Linear, 0.0f);
-  ic.timings.warp = since(t1);
+  ic.timings.warp = secondsSince(t1);
 
   // Where tissue left: CSF, or air inside the craniotomy cylinder (no bone flap, no CSF).
   const auto t2 = Clock::now();
@@ -296,8 +294,8 @@ IntraopCase makeIntraopCase(const PhantomOptions& po, const PhantomCase& preop, 
   ic.exposedCortex = exposedSurface(truth);
   ic.landmarks = pickLandmarks(truth, grid, o.landmarkCount, o.seed);
   ic.cogs = structureCogs(truth, preop.labels, ic.labels);
-  ic.timings.images = since(t2);
-  ic.timings.total = since(t0);
+  ic.timings.images = secondsSince(t2);
+  ic.timings.total = secondsSince(t0);
   return ic;
 }
 

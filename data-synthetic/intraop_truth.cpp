@@ -2,11 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <set>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
 #include "materials/ogden.h"
@@ -42,7 +42,6 @@ Eigen::Matrix3Xd rigidMotionDisplacement(const RigidMotion& m, const Eigen::Matr
 
 TruthSolution solveTruth(const LabelImage& preopLabels, const IntraopOptions& o) {
   validateIntraopOptions(o);
-  using Clock = std::chrono::steady_clock;
   TruthSolution s;
   const TruthModelOptions& mo = o.model;
 
@@ -52,7 +51,7 @@ TruthSolution solveTruth(const LabelImage& preopLabels, const IntraopOptions& o)
   mesher.sizeMm = mo.meshSizeMm;
   mesher.labels = {kParenchyma, kVentricles, kTumour, kBrainstem};
   s.mesh = meshLabelImage(preopLabels, mesher);
-  s.meshSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  s.meshSeconds = secondsSince(t0);
   const TetMesh& mesh = s.mesh;
   const int n = mesh.nodeCount();
 

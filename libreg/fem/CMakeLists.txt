@@ -14,6 +14,7 @@ else()
 endif()
 
 add_library(reg_fem STATIC
+  augmented_lagrangian_contact.cpp
   boundary_conditions.cpp
   contact.cpp
   box_mesh.cpp
@@ -22,12 +23,16 @@ add_library(reg_fem STATIC
   element_tangent.cpp
   explicit_dynamics.cpp
   fe_model.cpp
+  fictitious_masses.cpp
   internal_force.cpp
+  newton_linear_system.cpp
   newton_solver.cpp
   quadratic_tet_mesh.cpp
+  relaxation_error_bound.cpp
   rest_stiffness_diagonal.cpp
   smoothed_surface.cpp
   solve_report.cpp
+  sparse_cholesky.cpp
   strain_energy.cpp
   surface_load.cpp
   tangent_stiffness.cpp

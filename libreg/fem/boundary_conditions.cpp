@@ -1,5 +1,7 @@
 #include "fem/boundary_conditions.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -67,6 +69,13 @@ DofConstraints resolveBoundaryConditions(const FeModel& model, const BoundaryCon
   if (d.constrainedDofs.empty())
     throw InputError("boundary conditions: no fixed or prescribed node; the static problem has rigid-body modes");
   return d;
+}
+
+double maxFreeResidual(const DofConstraints& dofs, double s, const Eigen::Matrix3Xd& fint) {
+  double r = 0;
+  for (Eigen::Index i = 0; i < fint.size(); ++i)
+    if (!dofs.constrained.data()[i]) r = std::max(r, std::abs(s * dofs.load.data()[i] - fint.data()[i]));
+  return r;
 }
 
 }  // namespace brainshift

@@ -45,4 +45,9 @@ struct DofConstraints {
 /// constrained DOF at all (the static problem would have rigid-body modes).
 DofConstraints resolveBoundaryConditions(const FeModel& model, const BoundaryConditions& bc);
 
+/// Largest out-of-balance force component on the unconstrained DOFs, µN:
+///   max_i |s · f_ext,i − f_int,i|  over i not constrained,
+/// with s the load factor and fint the internal (plus contact) forces, 3×nodeCount.
+double maxFreeResidual(const DofConstraints& dofs, double s, const Eigen::Matrix3Xd& fint);
+
 }  // namespace brainshift

@@ -33,26 +33,11 @@ void setRestLevels(ContactConstraint& contact, const Eigen::Matrix3Xd& X, const 
     if (!(std::abs(exact.query(X.col(contact.nodes[k])).signedDistance) <= 1e-6)) contact.levels[k] = 0.0;
 }
 
-int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
-                   Eigen::Matrix3Xd& du, int threads) {
-  if (!contact.surface) return 0;
-  if (!contact.levels.empty() && contact.levels.size() != contact.nodes.size())
-    throw std::invalid_argument("enforceContact: contact.levels must be empty or hold one level per contact node");
-  int corrected = 0;
-  const int n = static_cast<int>(contact.nodes.size());
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(+ : corrected)
-  for (int k = 0; k < n; ++k) {
-    const int i = contact.nodes[k];
-    if (!u.col(i).allFinite()) continue;
-    corrected += project(contactQuery(contact, k, X.col(i) + u.col(i)), X.col(i), u, du, i);
-  }
-  return corrected;
-}
-
-int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
-                   Eigen::Matrix3Xd& du, int threads, std::vector<SurfaceQueryCache>& caches) {
-  if (!contact.surface) return 0;
-  if (caches.size() != contact.nodes.size()) throw std::logic_error("enforceContact: one cache per contact node");
+namespace {
+// Projects every contact node that query(k, x, q) finds (true) outside its level; the count.
+template <typename Query>
+int projectOutsideNodes(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
+                        Eigen::Matrix3Xd& du, int threads, Query&& query) {
   if (!contact.levels.empty() && contact.levels.size() != contact.nodes.size())
     throw std::invalid_argument("enforceContact: contact.levels must be empty or hold one level per contact node");
   int corrected = 0;
@@ -62,11 +47,33 @@ int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, 
     const int i = contact.nodes[k];
     const Eigen::Vector3d x = X.col(i) + u.col(i);
     // A non-finite state is the solver's to report; the surface must not see it.
-    if (!x.allFinite() || caches[k].provablyInside(x)) continue;
-    const double level = contact.levels.empty() ? 0.0 : contact.levels[static_cast<std::size_t>(k)];
-    corrected += project(contact.surface->queryLevelCached(x, level, caches[k]), X.col(i), u, du, i);
+    SurfaceQuery q;
+    if (!x.allFinite() || !query(k, x, q)) continue;
+    corrected += project(q, X.col(i), u, du, i);
   }
   return corrected;
+}
+}  // namespace
+
+int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
+                   Eigen::Matrix3Xd& du, int threads) {
+  if (!contact.surface) return 0;
+  return projectOutsideNodes(contact, X, u, du, threads, [&](int k, const Eigen::Vector3d& x, SurfaceQuery& q) {
+    q = contactQuery(contact, k, x);
+    return true;
+  });
+}
+
+int enforceContact(const ContactConstraint& contact, const Eigen::Matrix3Xd& X, Eigen::Matrix3Xd& u,
+                   Eigen::Matrix3Xd& du, int threads, std::vector<SurfaceQueryCache>& caches) {
+  if (!contact.surface) return 0;
+  if (caches.size() != contact.nodes.size()) throw std::logic_error("enforceContact: one cache per contact node");
+  return projectOutsideNodes(contact, X, u, du, threads, [&](int k, const Eigen::Vector3d& x, SurfaceQuery& q) {
+    if (caches[k].provablyInside(x)) return false;
+    const double level = contact.levels.empty() ? 0.0 : contact.levels[static_cast<std::size_t>(k)];
+    q = contact.surface->queryLevelCached(x, level, caches[k]);
+    return true;
+  });
 }
 
 }  // namespace brainshift

@@ -19,9 +19,8 @@ struct DynamicRelaxationOptions {
   /// Automatic ramp (loadSteps = 0): no prescribed node moves more than this × the
   /// smallest element size per step ...
   double rampStepFraction = 0.1;
-  /// ... and the ramp lasts at least this many estimated lowest periods. The relaxation
-  /// after the ramp damps what a short ramp excites; on the registration and craniotomy
-  /// benchmarks 0.1 / 0.25 took 35 % / 14 % fewer steps than 0.02 / 1 (docs/benchmarks.md).
+  /// ... and the ramp lasts at least this many estimated lowest periods (the relaxation
+  /// after the ramp damps what a short ramp excites).
   double rampPeriods = 0.25;
   int convergedSteps = 10;    ///< consecutive steps the bound must stay below tolerance
   double safetyFactor = 1.5;  ///< stop when safetyFactor × bound < tolerance (the bound assumes one dominant mode)
@@ -38,9 +37,8 @@ struct DynamicRelaxationOptions {
   double maxEigenSafety = 1.3;  ///< step from safety × the estimate (≤ the bound); on instability it backs off to the bound
   /// Stiffness-scaled masses: m_i at least s·max_c K_(i,c)(i,c) at rest (Jacobi scaling;
   /// FeModel::restStiffnessDiagonal), s = the 99th percentile of m_i / max_c K_ii over
-  /// nodes with a free DOF. The element-bound masses alone let a few small-mass nodes set
-  /// λmax (95 % of the top mode on 10 of the phantom's 12 049 nodes): 1 428 → 928 steps
-  /// at 4.7 mm, 2 249 → 1 384 at 3 mm (docs/benchmarks.md). false: element bounds only.
+  /// nodes with a free DOF (the element-bound masses alone let a few small-mass nodes set
+  /// λmax). false: element bounds only.
   bool stiffnessMasses = true;
   bool verbose = false;       ///< progress on stderr
   /// Called every 50 steps with the estimated fraction done: the load ramp is the first
@@ -80,7 +78,7 @@ struct DynamicRelaxationOptions {
 /// size, L the model's largest extent) — the larger root modulus of
 /// z² − (1 + β − αλ) z + β, √β once the estimate is below the guess. A mode the increments
 /// do not show yet is overdamped by an overestimated λmin, and slow; it is still bounded
-/// (with skull contact the first quotients after the ramp overestimate λmin up to 6×),
+/// (with skull contact the first quotients after the ramp can overestimate λmin several times),
 /// and max|r| over free non-contact DOFs ≤ residualTolerance · max(|f_ext|, |reactions|)
 /// (on a surface with a continuous normal, RigidSurface::continuousNormal, also over the
 /// contact nodes: tangential r where they press on it, all of r where they do not).

@@ -1,13 +1,13 @@
 #include "fem/explicit_dynamics.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model_data.h"
 #include "fem/viscoelastic_state.h"
@@ -15,8 +15,6 @@
 namespace brainshift {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 constexpr int kUnstableSteps = 10;  // consecutive growing, sign-alternating increments = instability
 
@@ -155,7 +153,7 @@ ExplicitDynamicsResult solveExplicitDynamics(const FeModel& model, const Boundar
     throw InputError("explicit dynamics: initialDisplacement inverts element " + std::to_string(chk.invertedElement));
   }
   commitViscoelasticState(model, visco, u, dt);
-  rep.timings.push_back({"setup", since(tStart)});
+  rep.timings.push_back({"setup", secondsSince(tStart)});
   const auto tRun = Clock::now();
 
   double t = 0, dtPrev = 0, nextSample = 0;
@@ -266,19 +264,9 @@ ExplicitDynamicsResult solveExplicitDynamics(const FeModel& model, const Boundar
   rep.status = status;
   rep.iterations = static_cast<int>(std::min<long long>(step, INT32_MAX));
   rep.minJ = model.internalForce(u, f, ws).minJ;
-  {
-    double r = 0;
-    const double hL = opt.loadHistory.value(t);
-    for (int i = 0; i < ndof; ++i)
-      if (!dofs.constrained.data()[i]) r = std::max(r, std::abs(hL * dofs.load.data()[i] - f.data()[i]));
-    rep.residual = r;
-  }
-  if (rep.invertedElement >= 0) {
-    const Eigen::VectorXi n = model.elementNodes(rep.invertedElement);
-    rep.invertedPosition.setZero();
-    for (int a = 0; a < 4; ++a) rep.invertedPosition += X.col(n[a]) / 4;
-  }
-  rep.timings.push_back({"integrate", since(tRun)});
+  rep.residual = maxFreeResidual(dofs, opt.loadHistory.value(t), f);
+  if (rep.invertedElement >= 0) rep.invertedPosition = model.referenceCentroid(rep.invertedElement);
+  rep.timings.push_back({"integrate", secondsSince(tRun)});
   std::ostringstream os;
   os << "explicit dynamics: " << toString(status) << " at t = " << t << " s of " << opt.endTime << " s after " << step
      << " steps (dt " << res.minTimeStep << ".." << res.initialTimeStep << " s), min J " << rep.minJ;

@@ -203,6 +203,13 @@ Eigen::VectorXi FeModel::elementNodes(int e) const {
   return n;
 }
 
+Eigen::Vector3d FeModel::referenceCentroid(int e) const {
+  const Eigen::VectorXi n = elementNodes(e);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int a = 0; a < 4; ++a) c += referencePositions().col(n[a]);
+  return c / 4;
+}
+
 double FeModel::elementVolume(int e) const {
   const int k = data_->kernelOf[e];
   return data_->quadratic() ? data_->quad.V0[k] : data_->lin.V0[k];

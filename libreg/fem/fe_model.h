@@ -112,6 +112,8 @@ class FeModel {
   Eigen::VectorXi elementNodes(int e) const;
   /// Reference volume of element e, mm³.
   double elementVolume(int e) const;
+  /// Reference centroid of element e (mean of its four vertices), mm.
+  Eigen::Vector3d referenceCentroid(int e) const;
   /// Index into regions() of element e.
   int elementRegion(int e) const;
   const std::vector<RegionMaterial>& regions() const;

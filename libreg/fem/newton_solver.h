@@ -41,22 +41,18 @@ struct NewtonOptions {
   /// with OutOfMemory. 0 = ¾ of MemAvailable (capped by the cgroup limit).
   double maxFactorBytes = 0;
   /// OpenMP / BLAS threads of the Cholesky factorisation; 0 (automatic) = one thread when
-  /// CHOLMOD predicts under 1e12 flops per factorisation, all threads above. On the 2-vCPU
-  /// benchmark machine a second thread slowed small factorisations (6 mm phantom, factorise
-  /// 17.0 s against 10.7 s; 4 mm, 0.36 TFlop: 101 s against 81 s): the threads spin between
-  /// CHOLMOD's many small BLAS calls. At 3 mm (2.1 TFlop) it gained 15–35 %.
+  /// CHOLMOD predicts under 1e12 flops per factorisation, all threads above.
   int factorThreads = 0;
   NewtonLinearSolver linearSolver = NewtonLinearSolver::Auto;  ///< see NewtonLinearSolver
   double cgTolerance = 1e-10;   ///< Iterative: relative residual |r − K δu| / |r| at which CG stops (the tightest, with adaptiveCgTolerance)
   /// Iterative: loosen CG's tolerance while Newton's residual is large (Eisenstat–Walker
   /// forcing terms, between cgTolerance and 1e-2); false: cgTolerance for every correction.
   bool adaptiveCgTolerance = true;
-  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction (≥ 1), then its iterate is used as it is (craniotomy phantom 6–3 mm: at most 107–148)
+  int maxCgIterations = 500;    ///< Iterative: CG iterations per correction (≥ 1), then its iterate is used as it is
   /// Iterative: factor P once per load step, at its start, and precondition the step's
   /// later corrections with it (false: at every iteration, as the direct solver does with K).
   /// With contact P is refactored at every iteration anyway: its penalty blocks k n nᵀ,
-  /// ~1000× an element's stiffness, follow the nodes' normals (rigid blade test: 3 717
-  /// against 12 310 CG iterations).
+  /// ~1000× an element's stiffness, follow the nodes' normals.
   bool reusePreconditioner = true;
 };
 
@@ -71,14 +67,13 @@ struct NewtonOptions {
 /// definite. The returned u is always finite: the last converged load step on failure.
 /// A factor predicted larger than maxFactorBytes gives OutOfMemory before any work.
 ///
-/// The nodal-averaged pressure's tangent couples two rings of nodes, and its Cholesky factor
-/// outgrows the memory at ~400 k DOFs (the 2 mm phantom: 26 GB). The iterative solver
-/// factors only the one-ring approximation P (each slot term g_s g_sᵀ cut to its element
-/// blocks; factor 3.6× smaller at 6 mm) and runs CG on K itself, preconditioned by P⁻¹: the
-/// answer is that of K, to cgTolerance (41–52 CG iterations per correction on average on the
-/// craniotomy phantom at 6–3 mm, docs/benchmarks.md). A CG result that is not a descent
-/// direction (K indefinite) is replaced by P⁻¹r. Unlike the direct path there is no LDLᵀ
-/// fallback: a P that is not positive definite even shifted cuts the load step.
+/// The nodal-averaged pressure's tangent couples two rings of nodes, so its Cholesky factor
+/// outgrows the memory at a few hundred thousand DOFs. The iterative solver factors only the
+/// one-ring approximation P (each slot term g_s g_sᵀ cut to its element blocks: a several
+/// times smaller factor) and runs CG on K itself, preconditioned by P⁻¹: the answer is that
+/// of K, to cgTolerance. A CG result that is not a descent direction (K indefinite) is
+/// replaced by P⁻¹r. Unlike the direct path there is no LDLᵀ fallback: a P that is not
+/// positive definite even shifted cuts the load step.
 ///
 /// Contact (frictionless, node on rigid surface), augmented Lagrangian: with g_i the signed
 /// distance of contact node i outside the surface (or above its level,
@@ -89,8 +84,8 @@ struct NewtonOptions {
 /// Newton iterations and re-detected after they converge: nodes with g_i > contactTolerance
 /// join it, nodes with p_i < 0 (pulling on the surface) leave it; then λ_i ← p_i, until the
 /// set is unchanged and every active node is within contactTolerance of the surface.
-/// On a faceted surface the updates cycle where nodes meet edges (docs/benchmarks.md): use
-/// a smoothed one (SmoothedSurface).
+/// On a faceted surface the updates can cycle where nodes meet edges: use a smoothed one
+/// (SmoothedSurface).
 /// Nodes the predictor pushes through the surface are put back onto it; a predictor that
 /// could carry a node more than half an element deep cuts the load step (a thin obstacle
 /// could be passed through).

@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <iostream>
@@ -26,6 +25,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace brainshift {
 namespace {
@@ -97,9 +97,7 @@ CroppedImage toCgalImage(const LabelImage& img, const std::set<Label>& keepSet, 
 
 TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
                        ImageMeshTimings* timings) {
-  using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  auto since = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
   ImageMeshTimings tm;
   const auto& g = labels.geometry;
   if (labels.data.empty() || labels.data.size() != g.voxelCount())
@@ -144,7 +142,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   const CGAL::Image_3 weights = smooth
                                     ? CGAL::Mesh_3::generate_label_weights(image, opt.labelSmoothingMm)
                                     : CGAL::Image_3();
-  tm.weights = since(clock);
+  tm.weights = secondsSince(clock);
   namespace P = CGAL::parameters;
   const Domain domain =
       smooth
@@ -198,7 +196,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   }
   CGAL::refine_mesh_3(c3t3, domain, criteria, P::no_lloyd(), P::no_odt(), P::no_perturb(),
                       P::no_exude());
-  tm.refine = since(clock);
+  tm.refine = secondsSince(clock);
   clock = Clock::now();
   if (opt.lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, P::time_limit = 0);
   if (opt.odt) CGAL::odt_optimize_mesh_3(c3t3, domain, P::time_limit = 0);
@@ -208,7 +206,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   // "Meshing").
   if (opt.perturb) CGAL::perturb_mesh_3(c3t3, domain, P::sliver_bound = opt.sliverBoundDeg);
   if (opt.exude) CGAL::exude_mesh_3(c3t3, P::sliver_bound = opt.sliverBoundDeg);
-  tm.optimise = since(clock);
+  tm.optimise = secondsSince(clock);
 
   // Export the cells of the complex and the vertices they use.
   const Tr& tr = c3t3.triangulation();
@@ -237,7 +235,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
     if (tetVolume(mesh, static_cast<int>(c)) < 0) std::swap(mesh.tets(2, c), mesh.tets(3, c));
   sortNodesSpatially(mesh);
   computeBoundaryFacets(mesh);
-  tm.total = since(t0);
+  tm.total = secondsSince(t0);
   if (timings) *timings = tm;
   return mesh;
 }

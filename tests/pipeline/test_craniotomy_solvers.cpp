@@ -3,9 +3,9 @@
 // tolerance it was asked for.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 
+#include "core/stopwatch.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/newton_solver.h"
 #include "image/image_io.h"
@@ -18,10 +18,9 @@ using namespace brainshift;
 namespace fs = std::filesystem;
 
 TEST(CraniotomySolvers, DynamicRelaxationErrorAgainstNewtonIsWithinItsTolerance) {
-  using Clock = std::chrono::steady_clock;
   auto t0 = Clock::now();
   auto lap = [&](const char* what) {
-    std::printf("  %s: %.1f s (wall, shared machine)\n", what, std::chrono::duration<double>(Clock::now() - t0).count());
+    std::printf("  %s: %.1f s (wall, shared machine)\n", what, secondsSince(t0));
     t0 = Clock::now();
   };
   const fs::path dir = fs::temp_directory_path() / "brainshift_craniotomy_solvers_test";

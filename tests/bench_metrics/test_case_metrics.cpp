@@ -1,6 +1,6 @@
 // case_metrics on a small hand-built case: a constant true shift, a prediction equal to the
 // truth (every error 0) and one off by a constant voxel-exact offset c (COG errors −c, field
-// errors |c|, TRE |c|), and a field on the wrong grid (refused).
+// errors |c|, TRE |c|), and a field on the wrong grid (refused); structures found by name.
 #include "case_metrics.h"
 
 #include <gtest/gtest.h>
@@ -108,6 +108,14 @@ TEST_F(CaseMetricsTest, ConstantOffsetGivesThatOffsetBackInEveryError) {
   EXPECT_NEAR(m.fieldErrorMeanMm, 1.0, 1e-6);
   EXPECT_NEAR(m.fieldErrorP95Mm, 1.0, 1e-6);
   EXPECT_NEAR(m.tre.meanMm, 1.0, 1e-3);
+}
+
+TEST_F(CaseMetricsTest, FindStructureByName) {
+  const CaseMetrics m = scoreField(truth, trueField, "truth");
+  const StructureMetrics* v = findStructure(m, "ventricles");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->label, 2);
+  EXPECT_EQ(findStructure(m, "skull"), nullptr);
 }
 
 TEST_F(CaseMetricsTest, FieldOnAnotherGridIsRefused) {

@@ -3,25 +3,23 @@
 //     formulation and thread count;
 //  2. a craniotomy-like solve (bottom fixed, a 60 mm disc of the top sinking 8 mm,
 //     bi-modular ν = 0.49) with dynamic relaxation to 0.01 mm and, optionally, Newton.
-// Prints tables and writes CSV. Usage:
-//   bench_fem_force [--cells 22] [--passes 60] [--csv bench_fem_force.csv]
-//                   [--solve-csv bench_fem_solve.csv] [--solve-sizes 4,3] [--newton 0|1]
-//                   [--materials NAME,...]   (--solve-sizes "" skips the solve)
+// Prints tables and writes CSV. Options: --help.
 #include <omp.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "core/stopwatch.h"
 #include "fem/box_mesh.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
+#include "parse_command_line.h"
 
 using namespace brainshift;
 
@@ -39,24 +37,26 @@ const char* formulationName(TetFormulation f) {
 
 int main(int argc, char** argv) {
   int cells = 22, passes = 60, newton = 0;
-  std::string csv = "bench_fem_force.csv", solveCsv = "bench_fem_solve.csv", solveSizes = "4,3", only;
-  if (argc == 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
-    std::printf(
-        "usage: bench_fem_force [--cells 22] [--passes 60] [--csv FILE] [--solve-csv FILE]\n"
-        "                       [--solve-sizes 4,3 (\"\" = no solve)] [--newton 0|1] [--materials NAME,...]\n"
-        "materials: neo-Hookean, bi-modular, Ogden, Ogden-2-term (default: all)\n");
-    return 0;
-  }
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--cells")) cells = std::stoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--passes")) passes = std::stoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--csv")) csv = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--solve-csv")) solveCsv = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--solve-sizes")) solveSizes = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--newton")) newton = std::stoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--materials")) only = "," + std::string(argv[i + 1]) + ",";
-    else { std::fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
-  }
+  std::string csv = "bench_fem_force.csv", solveCsv = "bench_fem_solve.csv";
+  std::vector<double> solveSizes{4, 3};
+  std::vector<std::string> only;  // materials to time (empty: all)
+  CLI::App app{"bench_fem_force: the FE core's internal-force pass on a jittered box mesh by material, element and "
+               "threads, then a craniotomy-like solve; prints tables and writes CSV"};
+  app.add_option("--cells", cells, "box cells per side (4 mm each) of the force-pass mesh")->capture_default_str();
+  app.add_option("--passes", passes, "timed force passes per configuration (a tenth for quadratic tets, at least 3)")
+      ->capture_default_str();
+  app.add_option("--csv", csv, "CSV file of the force passes")->capture_default_str();
+  app.add_option("--solve-csv", solveCsv, "CSV file of the solves")->capture_default_str();
+  CLI::Option* sizesOption = app.add_option("--solve-sizes", solveSizes, "mesh sizes of the solve, mm, comma "
+                                                                         "separated (\"\": no solve)")
+                                 ->delimiter(',')
+                                 ->capture_default_str();
+  app.add_option("--newton", newton, "1: Newton too, with its difference from DR")->capture_default_str();
+  app.add_option("--materials", only, "materials to time, comma separated: neo-Hookean, bi-modular, Ogden, "
+                                      "Ogden-2-term (default: all)")
+      ->delimiter(',');
+  if (const auto rc = bench::parseCommandLine(app, argc, argv)) return *rc;
+  if (sizesOption->count() == 1 && sizesOption->results().front().empty()) solveSizes.clear();  // --solve-sizes ""
   BoxMeshOptions o;
   o.nx = o.ny = o.nz = cells;
   o.size = Eigen::Vector3d::Constant(4.0 * cells);  // 4 mm cells
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
       {"Ogden", Ogden::fromYoungPoisson(1200, -4.7, 0.49)},
       {"Ogden-2-term", Ogden({{300, -4.7}, {100, 2.0}}, 1200 / (3 * 0.02))}};
   for (const auto& [name, mat] : materials) {
-    if (!only.empty() && only.find("," + name + ",") == std::string::npos) continue;
+    if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
     for (TetFormulation f : {TetFormulation::Linear, TetFormulation::NodalAveragedPressure, TetFormulation::Quadratic})
       for (int threads = 1; threads <= maxThreads; threads *= 2) {
         const FeModel model(mesh, {{1, mat, 1e-6}}, {f, threads});
@@ -85,9 +85,9 @@ int main(int argc, char** argv) {
         ForceWorkspace ws = model.makeWorkspace();
         const int n = f == TetFormulation::Quadratic ? std::max(3, passes / 10) : passes;
         for (int w = 0; w < 3; ++w) model.internalForce(u, force, ws);
-        const auto t0 = std::chrono::steady_clock::now();
+        const auto t0 = Clock::now();
         for (int p = 0; p < n; ++p) model.internalForce(u, force, ws);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+        const double s = secondsSince(t0) / n;
         const double ns = s * 1e9 / mesh.tetCount();
         std::printf("%-12s %-20s %7d %12.1f %12.3f\n", name.c_str(), formulationName(f), threads, ns, s * 1e3);
         out << name << ',' << formulationName(f) << ',' << threads << ',' << mesh.tetCount() << ',' << ns << ','
@@ -102,11 +102,7 @@ int main(int argc, char** argv) {
               "DR_s", "err_mm", "Newton_it", "Newton_s");
   std::ofstream sout(solveCsv);
   sout << "size_mm,tets,nodes,dr_status,dr_steps,dr_seconds,dr_error_mm,newton_iterations,newton_seconds,max_diff_mm\n";
-  std::size_t pos = 0;
-  while (pos < solveSizes.size()) {
-    const std::size_t comma = solveSizes.find(',', pos);
-    const double h = std::stod(solveSizes.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
-    pos = comma == std::string::npos ? solveSizes.size() : comma + 1;
+  for (double h : solveSizes) {
     BoxMeshOptions b;
     b.nx = b.ny = static_cast<int>(std::lround(88 / h));
     b.nz = static_cast<int>(std::lround(64 / h));

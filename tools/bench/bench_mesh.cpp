@@ -1,16 +1,14 @@
 // Meshing benchmark (not a test): default phantom meshed at several sizes; prints a table
-// and writes CSV. Usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise]
-// [--sliver-bound DEG] (perturbation and exudation target, default ImageMeshOptions' 7°)
-#include <chrono>
+// and writes CSV. Options: --help.
 #include <cstdio>
-#include <cstring>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/stopwatch.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_quality.h"
+#include "parse_command_line.h"
 #include "phantom.h"
 
 using namespace brainshift;
@@ -21,29 +19,26 @@ int main(int argc, char** argv) {
   bool verbose = false;
   ImageMeshOptions base;
   base.labels = {kParenchyma, kVentricles, kTumour, kBrainstem};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) csv = argv[++i];
-    else if (a == "--sizes" && i + 1 < argc) {
-      sizes.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
-    } else if (a == "--smooth-mm" && i + 1 < argc) base.labelSmoothingMm = std::stod(argv[++i]);
-    else if (a == "--no-optimise") base.perturb = base.exude = false;
-    else if (a == "--sliver-bound" && i + 1 < argc) base.sliverBoundDeg = std::stod(argv[++i]);
-    else if (a == "--no-perturb") base.perturb = false;
-    else if (a == "--facet-distance" && i + 1 < argc) base.facetDistanceMm = std::stod(argv[++i]);
-    else if (a == "--verbose") verbose = true;
-    else {
-      std::fprintf(stderr,
-                   "usage: bench_mesh [--out FILE.csv] [--sizes 6,4,3,2] [--smooth-mm S] [--no-optimise] "
-                   "[--sliver-bound DEG]\n");
-      return 2;
-    }
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  bool noOptimise = false, noPerturb = false;
+  CLI::App app{"bench_mesh: the default phantom meshed (CGAL Mesh_3) at several sizes; prints a table and writes CSV"};
+  app.add_option("--out", csv, "CSV file to write")->capture_default_str();
+  app.add_option("--sizes", sizes, "mesh sizes, mm, comma separated")->delimiter(',')->capture_default_str();
+  app.add_option("--smooth-mm", base.labelSmoothingMm, "sigma of the Gaussian label smoothing, mm (0: off)")
+      ->capture_default_str();
+  app.add_flag("--no-optimise", noOptimise, "skip sliver perturbation and exudation");
+  app.add_flag("--no-perturb", noPerturb, "skip sliver perturbation (exudation still runs)");
+  app.add_option("--sliver-bound", base.sliverBoundDeg, "perturbation and exudation target: smallest dihedral angle, degrees")
+      ->capture_default_str();
+  app.add_option("--facet-distance", base.facetDistanceMm, "bound on the facet-centre distance to the label surface, mm "
+                                                           "(<= 0: auto, 0.15 x size)")
+      ->capture_default_str();
+  app.add_flag("--verbose", verbose, "print each mesh's quality report too");
+  if (const auto rc = bench::parseCommandLine(app, argc, argv)) return *rc;
+  if (noOptimise) base.perturb = base.exude = false;
+  if (noPerturb) base.perturb = false;
+  const auto t0 = Clock::now();
   const PhantomCase ph = makePhantom(PhantomOptions{});
-  const double tPhantom = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double tPhantom = secondsSince(t0);
   std::printf("default phantom: %d x %d x %d voxels at 1 mm, generated in %.2f s\n",
               ph.labels.geometry.size[0], ph.labels.geometry.size[1], ph.labels.geometry.size[2], tPhantom);
   std::printf("label smoothing sigma %.2f mm, facet distance %s, perturb: %s, exude: %s\n\n",

@@ -1,38 +1,29 @@
 // Solve benchmark (not a test): the default phantom's craniotomy scene (a 60 mm patch of
 // cortex sinking 8 mm, base fixed) meshed at several sizes and solved by dynamic
 // relaxation. Prints a table (ns per tet per internal-force pass, passes to converge, wall
-// time) and writes CSV. Usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM]
-// [--eigen-iterations N] (0: DR steps from the rigorous element bound only) [--verbose]
-// (DR progress on stderr) [--newton 4,3] (Newton too at these sizes, with its difference from DR)
-// [--newton-linear auto|direct|iterative] (Newton's linear solver; auto: iterative for
-// the averaged-pressure tets benchmarked here) [--repeats N] (N DR solves per size: solve_s is their median, with the min and max beside it,
-// as the shared host's speed drifts by ±25 % within minutes) [--element-masses] (DR masses
-// from the element bounds only, without the stiffness-scaled floor: the before/after study)
+// time) and writes CSV. Options: --help.
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/stopwatch.h"
 #include "fem/dynamic_relaxation.h"
 #include "fem/fe_model.h"
 #include "fem/newton_solver.h"
 #include "mesh/image_mesher.h"
+#include "parse_command_line.h"
 #include "phantom.h"
 #include "phantom_writer.h"
 #include "pipeline/scene.h"
 #include "pipeline/solve_job.h"
 
 using namespace brainshift;
-using Clock = std::chrono::steady_clock;
-
-static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 int main(int argc, char** argv) {
   std::string csv = "bench_solve.csv";
@@ -43,34 +34,34 @@ int main(int argc, char** argv) {
   int repeats = 1;
   std::vector<double> newtonSizes;  // sizes at which Newton also runs (the reference; slow)
   NewtonLinearSolver newtonLinear = NewtonLinearSolver::Auto;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) csv = argv[++i];
-    else if (a == "--tolerance" && i + 1 < argc) tolerance = std::stod(argv[++i]);
-    else if (a == "--eigen-iterations" && i + 1 < argc) eigenIterations = std::stoi(argv[++i]);
-    else if (a == "--verbose") verbose = true;
-    else if (a == "--element-masses") elementMasses = true;
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::stoi(argv[++i]));
-    else if (a == "--newton" && i + 1 < argc) {
-      std::stringstream ss(argv[++i]);
-      for (std::string s; std::getline(ss, s, ',');) newtonSizes.push_back(std::stod(s));
-    }
-    else if (a == "--newton-linear" && i + 1 < argc) {
-      const std::string v = argv[++i];
-      if (!parseNewtonLinearSolver(v, newtonLinear)) {
-        std::fprintf(stderr, "bench_solve: --newton-linear: '%s' is not auto, direct or iterative\n", v.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--sizes" && i + 1 < argc) {
-      sizes.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string s; std::getline(ss, s, ',');) sizes.push_back(std::stod(s));
-    } else {
-      std::fprintf(stderr, "usage: bench_solve [--out FILE.csv] [--sizes 4,3,2] [--tolerance MM] [--eigen-iterations N] [--verbose] [--newton 4,3] [--newton-linear auto|direct|iterative] [--repeats N] [--element-masses]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"bench_solve: the default phantom's craniotomy scene meshed at several sizes and solved by dynamic "
+               "relaxation (and Newton); prints a table and writes CSV"};
+  app.add_option("--out", csv, "CSV file to write")->capture_default_str();
+  app.add_option("--sizes", sizes, "mesh sizes, mm, comma separated")->delimiter(',')->capture_default_str();
+  app.add_option("--tolerance", tolerance, "DR displacement error bound, mm")->capture_default_str();
+  app.add_option("--eigen-iterations", eigenIterations, "power iterations for the DR step (0: from the rigorous "
+                                                        "element bound only)")
+      ->capture_default_str();
+  app.add_flag("--verbose", verbose, "DR (and Newton) progress on stderr");
+  app.add_flag("--element-masses", elementMasses, "DR masses from the element bounds only, without the "
+                                                  "stiffness-scaled floor (the before/after study)");
+  app.add_option("--repeats", repeats, "DR solves per size: solve_s is their median, with the min and max beside it, "
+                                       "as a shared host's speed drifts by 25 % within minutes (below 1: 1)")
+      ->capture_default_str();
+  app.add_option("--newton", newtonSizes, "sizes, mm, at which Newton runs too (the reference; slow), with its "
+                                          "difference from DR; comma separated")
+      ->delimiter(',');
+  app.add_option_function<std::string>(
+         "--newton-linear",
+         [&](const std::string& v) {
+           if (!parseNewtonLinearSolver(v, newtonLinear))
+             throw CLI::ValidationError("--newton-linear", "'" + v + "' is not auto, direct or iterative");
+         },
+         "Newton's linear solver: auto (iterative for the averaged-pressure tets benchmarked here), direct or "
+         "iterative")
+      ->default_str("auto");
+  if (const auto rc = bench::parseCommandLine(app, argc, argv)) return *rc;
+  repeats = std::max(1, repeats);
   const auto dir = std::filesystem::temp_directory_path() / "brainshift_bench_solve";
   const PhantomOptions po;
   const PhantomCase ph = makePhantom(po);
@@ -88,7 +79,7 @@ int main(int argc, char** argv) {
     scene.mesh.meshing.sizeMm = s;
     auto t = Clock::now();
     const TetMesh mesh = meshLabelImage(ph.labels, scene.mesh.meshing);
-    const double tMesh = since(t);
+    const double tMesh = secondsSince(t);
     const SceneLoads loads = resolveScene(scene, mesh);
     FeModelOptions mo;
     mo.formulation = sceneFormulation(scene);
@@ -100,7 +91,7 @@ int main(int argc, char** argv) {
     const int passes = 200;
     t = Clock::now();
     for (int k = 0; k < passes; ++k) model.internalForce(u, f, ws);
-    const double nsPerTet = since(t) / passes / model.elementCount() * 1e9;
+    const double nsPerTet = secondsSince(t) / passes / model.elementCount() * 1e9;
     DynamicRelaxationOptions o;
     o.tolerance = tolerance;
     o.maxEigenIterations = eigenIterations;
@@ -111,7 +102,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < repeats; ++k) {  // the same deterministic solve each time
       t = Clock::now();
       r = solveDynamicRelaxation(model, sceneBoundaryConditions(loads, model, mesh), u, o);
-      times.push_back(since(t));
+      times.push_back(secondsSince(t));
     }
     std::sort(times.begin(), times.end());
     const std::size_t mid = times.size() / 2;
@@ -135,7 +126,7 @@ int main(int argc, char** argv) {
       no.linearSolver = newtonLinear;
       t = Clock::now();
       const SolveReport rn = solveNewton(model, sceneBoundaryConditions(loads, model, mesh), un, no);
-      const double tNewton = since(t);
+      const double tNewton = secondsSince(t);
       rusage ru{};
       getrusage(RUSAGE_SELF, &ru);  // peak of the process so far: Newton's factor dominates it (when it ran)
       // Only a converged Newton solution is a reference (an OutOfMemory one is u = 0).

@@ -2,70 +2,46 @@
 // displacement on 128³ and 256³ grids, then linear image and nearest label resampling, with
 // 1 and 2 threads; then the same on the default phantom (CGAL mesh, its own 1 mm grid, its
 // T1 and labels) under a craniotomy-like sinking bump. Prints a table and writes CSV.
-// Usage: bench_warp [--out FILE.csv] [--sizes 128,256] [--threads 1,2] [--repeats N] [--cells N]
-//                   [--phantom-mesh MM (0: skip)]
+// Options: --help.
 #include <itkMultiThreaderBase.h>
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/stopwatch.h"
 #include "fem/box_mesh.h"
 #include "mesh/image_mesher.h"
+#include "parse_command_line.h"
 #include "phantom.h"
+#include "timed_process.h"
 #include "warp/mesh_warp.h"
 #include "warp/resample.h"
 
 using namespace brainshift;
-
-namespace {
-
-std::vector<int> parseList(const char* s) {
-  std::vector<int> v;
-  std::stringstream ss(s);
-  for (std::string t; std::getline(ss, t, ',');) v.push_back(std::stoi(t));
-  return v;
-}
-
-// Process CPU time (all threads), s: less sensitive than wall time to a shared, loaded machine.
-double cpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string csv = "bench_warp.csv";
   std::vector<int> sizes{128, 256}, threads{1, 2};
   int repeats = 3, cells = 26;
   double phantomMesh = 4.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) csv = argv[++i];
-    else if (a == "--sizes" && i + 1 < argc) sizes = parseList(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) threads = parseList(argv[++i]);
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::stoi(argv[++i]));
-    else if (a == "--cells" && i + 1 < argc) cells = std::stoi(argv[++i]);
-    else if (a == "--phantom-mesh" && i + 1 < argc) phantomMesh = std::stod(argv[++i]);
-    else {
-      std::fprintf(stderr,
-                   "usage: bench_warp [--out FILE.csv] [--sizes 128,256] [--threads 1,2] [--repeats N] [--cells N] [--phantom-mesh MM]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"bench_warp: the resampling field of a box mesh and of the default phantom's mesh, then image and "
+               "label resampling, by grid size and threads; prints a table and writes CSV"};
+  app.add_option("--out", csv, "CSV file to write")->capture_default_str();
+  app.add_option("--sizes", sizes, "box grid sizes, voxels per side over 200 mm, comma separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--threads", threads, "thread counts, comma separated")->delimiter(',')->capture_default_str();
+  app.add_option("--repeats", repeats, "field runs per configuration, the best one timed (below 1: 1)")
+      ->capture_default_str();
+  app.add_option("--cells", cells, "box mesh cells per side (6 tets each)")->capture_default_str();
+  app.add_option("--phantom-mesh", phantomMesh, "mesh size of the phantom case, mm (0: skip it)")->capture_default_str();
+  if (const auto rc = bench::parseCommandLine(app, argc, argv)) return *rc;
+  repeats = std::max(1, repeats);
   // A brain-sized box (160 mm) in a 200 mm field of view; 6 tets per cell.
   BoxMeshOptions bo;
   bo.nx = bo.ny = bo.nz = cells;
@@ -97,17 +73,17 @@ int main(int argc, char** argv) {
       double best = 1e30, bestCpu = 1e30, tResample = 0, tLabels = 0;
       MeshWarpReport rep;
       for (int r = 0; r < repeats; ++r) {
-        const double c0 = cpuSeconds();
+        const double c0 = bench::processCpuSeconds();
         const DisplacementImage field = meshResamplingField(m, disp, g, {}, &rep);
-        bestCpu = std::min(bestCpu, cpuSeconds() - c0);
+        bestCpu = std::min(bestCpu, bench::processCpuSeconds() - c0);
         best = std::min(best, rep.seconds);
         if (r == 0) {
-          auto t0 = std::chrono::steady_clock::now();
+          auto t0 = Clock::now();
           const ScalarImage warped = resampleImage(moving, field);
-          tResample = seconds(t0);
-          t0 = std::chrono::steady_clock::now();
+          tResample = secondsSince(t0);
+          t0 = Clock::now();
           const LabelImage warpedLabels = resampleLabels(labels, field);
-          tLabels = seconds(t0);
+          tLabels = secondsSince(t0);
         }
       }
       const double mvps = static_cast<double>(g.voxelCount()) / best / 1e6;

@@ -99,6 +99,12 @@ CaseMetrics scoreField(const CaseTruth& truth, const DisplacementImage& predicte
   return m;
 }
 
+const StructureMetrics* findStructure(const CaseMetrics& m, const std::string& name) {
+  for (const StructureMetrics& s : m.structures)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
 void printMetrics(std::ostream& out, const CaseMetrics& m) {
   char b[256];
   out << "[" << m.method << "]\n";

@@ -94,6 +94,9 @@ struct CaseMetrics {
 CaseMetrics scoreField(const CaseTruth& truth, const DisplacementImage& predicted, const std::string& method,
                        const MetricsOptions& options = {});
 
+/// The structure called `name` in m, or nullptr when m has none.
+const StructureMetrics* findStructure(const CaseMetrics& m, const std::string& name);
+
 /// Human-readable block (one line per structure, then field error and TRE).
 void printMetrics(std::ostream& out, const CaseMetrics& m);
 

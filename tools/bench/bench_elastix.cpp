@@ -274,7 +274,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--threads", elastix.threads, "threads of both methods (OpenMP for brainshift, -threads for elastix)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 4096))
       ->capture_default_str();
   app.add_option("--elastix", elastix.elastix, "the elastix program (looked up on PATH)")->capture_default_str();
   app.add_option("--transformix", elastix.transformix, "the transformix program (looked up on PATH)")

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
                                                                          "separated (\"\": no solve)")
                                  ->delimiter(',')
                                  ->capture_default_str();
-  app.add_option("--newton", newton, "1: Newton too, with its difference from DR")->capture_default_str();
+  app.add_option("--newton", newton, "0 or 1: Newton too, with its largest difference from DR")->capture_default_str();
   app.add_option("--materials", only, "materials to time, comma separated: neo-Hookean, bi-modular, Ogden, "
                                       "Ogden-2-term (default: all)")
       ->delimiter(',');

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-optimise", noOptimise, "skip sliver perturbation and exudation");
   app.add_flag("--no-perturb", noPerturb, "skip sliver perturbation (exudation still runs)");
-  app.add_option("--sliver-bound", base.sliverBoundDeg, "perturbation and exudation target: smallest dihedral angle, degrees")
+  app.add_option("--sliver-bound", base.sliverBoundDeg,
+                 "perturbation and exudation target: smallest dihedral angle, degrees")
       ->capture_default_str();
   app.add_option("--facet-distance", base.facetDistanceMm, "bound on the facet-centre distance to the label surface, mm "
                                                            "(<= 0: auto, 0.15 x size)")

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--threads", threads, "thread counts, comma separated")->delimiter(',')->capture_default_str();
-  app.add_option("--repeats", repeats, "field runs per configuration, the best one timed (below 1: 1)")
+  app.add_option("--repeats", repeats, "field computations per grid and thread count, the fastest kept (the "
+                                       "resamplings run once; below 1: 1)")
       ->capture_default_str();
   app.add_option("--cells", cells, "box mesh cells per side (6 tets each)")->capture_default_str();
   app.add_option("--phantom-mesh", phantomMesh, "mesh size of the phantom case, mm (0: skip it)")->capture_default_str();

@@ -1,5 +1,6 @@
 # Pipeline: scene files and the jobs that chain the stages (mesh → solve → outputs).
 add_library(reg_pipeline STATIC
+  contact_surface.cpp
   intraop_evidence.cpp
   json_reader.cpp
   output_staging.cpp
@@ -10,6 +11,7 @@ add_library(reg_pipeline STATIC
   scene.cpp
   report_job.cpp
   solve_job.cpp
+  solver_run.cpp
   void_mapping.cpp
   warp_job.cpp)
 target_link_libraries(reg_pipeline PUBLIC reg_core reg_materials reg_mesh reg_fem reg_image reg_warp reg_report

@@ -1,12 +1,12 @@
 #include "pipeline/register_job.h"
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <future>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -14,58 +14,146 @@
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/node_selection.h"
+#include "core/stopwatch.h"
 #include "fem/boundary_conditions.h"
-#include "fem/dynamic_relaxation.h"
+#include "fem/contact.h"
 #include "fem/fe_model.h"
-#include "fem/newton_solver.h"
-#include "fem/smoothed_surface.h"
 #include "image/image_io.h"
 #include "image/labelmap.h"
 #include "image/segmentation_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
-#include "mesh/surface_io.h"
 #include "mesh/rigid_surface_aabb.h"
+#include "mesh/surface_io.h"
+#include "pipeline/contact_surface.h"
+#include "pipeline/output_names.h"
 #include "pipeline/output_staging.h"
 #include "pipeline/register_summary.h"
+#include "pipeline/solver_run.h"
 #include "pipeline/void_mapping.h"
 #include "pipeline/warp_job.h"
-#include "report/figures.h"
+#include "report/field_of_view.h"
 #include "report/landmark_error.h"
 #include "report/markups_io.h"
+#include "report/registration_figures.h"
 #include "report/report_tables.h"
 #include "report/structure_report.h"
-#include "warp/displacement_field_io.h"
 #include "warp/mesh_warp.h"
 
 namespace brainshift {
 
 namespace fs = std::filesystem;
 
+// The defaults of RegistrationOptions (register_job.h) follow the speed-against-error
+// benchmark (docs/benchmarks.md): a 5 mm mesh is on its Pareto front; the Ogden parenchyma
+// beats the bi-modular law on every synthetic preset for little more solve time; the
+// smoothed skull's 1 mm spacing stays close to the faceted outline and narrower than the
+// interhemispheric fissure, and a finer grid costs set-up time. Newton needs the smoothed
+// skull because its contact updates cycle on the faceted outline.
+
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Exterior nodes of `label` (or of the whole mesh when it has none) within `heightMm`
-// above their lowest point (LPS z is superior).
-std::vector<int> inferiorEndNodes(const TetMesh& mesh, Label label, double heightMm) {
-  NodeSet candidates = nodesOnInterface(mesh, label, 0);
-  if (candidates.empty()) candidates = exteriorNodes(mesh);
-  double zMin = INFINITY;
-  for (int n : candidates) zMin = std::min(zMin, mesh.X(2, n));
-  std::vector<int> out;
-  for (int n : candidates)
-    if (mesh.X(2, n) <= zMin + heightMm) out.push_back(n);
-  return out;
+// Each stage's wall time into the report, (stage, 0) and (stage, 1) to the progress
+// callback, and a line per stage on stderr when verbose.
+class StageLog {
+ public:
+  StageLog(const RegistrationOptions& o, std::vector<StageTime>& timings) : o_(o), timings_(timings) {}
+  void begin(const char* name) {
+    name_ = name;
+    if (o_.progress) o_.progress(name, 0.0);
+    t0_ = Clock::now();
+  }
+  void end() {
+    timings_.push_back({name_, secondsSince(t0_)});
+    if (o_.progress) o_.progress(name_, 1.0);
+    if (o_.verbose) std::fprintf(stderr, "[register] %-8s %7.2f s\n", name_, timings_.back().seconds);
+  }
+  void say(const std::string& s) const {
+    if (o_.verbose) std::fprintf(stderr, "[register] %s\n", s.c_str());
+  }
+
+ private:
+  const RegistrationOptions& o_;
+  std::vector<StageTime>& timings_;
+  const char* name_ = "";
+  Clock::time_point t0_;
+};
+
+// Option errors that need no input file, before any work.
+void checkOptions(const RegistrationInputs& in, const RegistrationOptions& opt) {
+  if (in.preopImage.empty()) throw InputError("--preop: the preop image is required");
+  if (in.preopLabels.empty()) throw InputError("--labels: the preop labelmap is required");
+  // Three attempts at Newton against the faceted outline stalled or cycled (docs/benchmarks.md):
+  // refuse at once instead of load-stepping for many minutes without converging.
+  if (opt.solver == RegistrationSolver::Newton && opt.skullContact && opt.skullSurface == SkullSurface::Faceted)
+    throw InputError("--solver newton (scene model.solver) needs --skull-surface smoothed (scene model.skull_surface: "
+                     "\"smoothed\") or --no-contact (scene model.skull_contact: false): Newton does not converge with the "
+                     "skull contact on the faceted preop brain outline");
+  if (!(opt.skullSpacingMm > 0)) throw InputError("--skull-spacing-mm (scene model.skull_spacing_mm): must be > 0");
+  for (const auto& [l, k] : opt.relativeStiffness)
+    if (!(k > 0) || !std::isfinite(k))
+      throw InputError("relative stiffness of label " + std::to_string(l) +
+                       " (--tumour-stiffness, scene model.relative_stiffness): must be positive and finite");
 }
 
-void writeJson(const nlohmann::json& j, const fs::path& path) {
-  writeAtomically(path, [&](const fs::path& tmp) {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) throw OutputError(path.string() + ": write failed");
+// --- read --------------------------------------------------------------------------------
+
+// The images, read on other threads while the labelmap is meshed (the mesh needs only it).
+struct PendingImages {
+  std::future<ScalarImage> preop;
+  std::future<LabelImage> intraopLabels;
+  std::future<ScalarImage> intraopT1;
+};
+
+// The images once read, and the output grid they give.
+struct InputImages {
+  ScalarImage preop;
+  LabelImage intraopLabels;  // empty without --intraop-labels
+  ScalarImage intraopT1;     // empty without --intraop-image
+  bool haveIntraopLabels = false;
+  bool haveIntraopT1 = false;
+  ImageGeometry grid;        // the outputs' grid: the intraop image's, else the intraop labels', else the preop's
+
+  const LabelImage* observedLabels() const { return haveIntraopLabels ? &intraopLabels : nullptr; }
+};
+
+// Starts reading every input (mostly zlib inflate, so concurrently) and returns the preop
+// labelmap, checked against the meshed and void labels; the images arrive in `pending`.
+// Errors are reported labelmap first, then the images (InputImages' wait order).
+LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& opt, PendingImages& pending) {
+  auto async = [](auto f) { return std::async(std::launch::async, f); };
+  const bool haveIntraopLabels = !in.intraopLabels.empty();
+  pending.preop = async([&in] { return readScalarImage(in.preopImage); });
+  auto labelsRead = async([&in] { return readLabelImage(in.preopLabels); });
+  pending.intraopLabels = async([&in, haveIntraopLabels] {
+    return haveIntraopLabels ? readLabelImage(in.intraopLabels) : LabelImage{};
   });
+  // The intraop image gives the output grid and the figures' background (read once, here).
+  pending.intraopT1 = async([&in] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
+  LabelImage labels = labelsRead.get();
+  requireLabels(labels, opt.meshLabels, in.preopLabels.string());
+  const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
+  for (Label l : opt.voidLabels)
+    if (!meshLabelsIn.count(l))
+      throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels");
+  if (opt.voidLabels.size() >= meshLabelsIn.size()) throw InputError("void labels: every meshed label is a void");
+  return labels;
 }
+
+InputImages awaitImages(PendingImages& pending, const RegistrationInputs& in) {
+  InputImages im;
+  im.preop = pending.preop.get();
+  im.intraopLabels = pending.intraopLabels.get();
+  im.intraopT1 = pending.intraopT1.get();
+  im.haveIntraopLabels = !in.intraopLabels.empty();
+  im.haveIntraopT1 = !in.intraopImage.empty();
+  im.grid = im.preop.geometry;
+  if (im.haveIntraopT1) im.grid = im.intraopT1.geometry;
+  else if (im.haveIntraopLabels) im.grid = im.intraopLabels.geometry;
+  return im;
+}
+
+// --- mesh --------------------------------------------------------------------------------
 
 // The smallest ball holding the evidence's preop-side points (surface vertices, or preop
 // landmarks), grown by `marginMm`; nothing when the evidence has no points (node files).
@@ -86,7 +174,245 @@ std::optional<RefinementBall> evidenceBall(const IntraopEvidence& ev, double mar
   return RefinementBall{c, r + marginMm, sizeMm};
 }
 
+// CGAL's sizes and labels: the options', plus the ball around the evidence when asked.
+ImageMeshOptions meshOptions(const IntraopEvidence& ev, const RegistrationOptions& opt) {
+  ImageMeshOptions mo;
+  mo.sizeMm = opt.meshSizeMm;
+  mo.labels = opt.meshLabels;
+  mo.labelSizeMm = opt.labelSizeMm;
+  mo.refine = opt.refine;
+  if (opt.evidenceRefineMm > 0)
+    if (const auto ball = evidenceBall(ev, 15.0, opt.evidenceRefineMm)) mo.refine.push_back(*ball);
+  return mo;
+}
+
+// --- set up the model ----------------------------------------------------------------------
+
+// Exterior nodes of `label` (or of the whole mesh when it has none) within `heightMm`
+// above their lowest point (LPS z is superior).
+std::vector<int> inferiorEndNodes(const TetMesh& mesh, Label label, double heightMm) {
+  NodeSet candidates = nodesOnInterface(mesh, label, 0);
+  if (candidates.empty()) candidates = exteriorNodes(mesh);
+  double zMin = INFINITY;
+  for (int n : candidates) zMin = std::min(zMin, mesh.X(2, n));
+  std::vector<int> out;
+  for (int n : candidates)
+    if (mesh.X(2, n) <= zMin + heightMm) out.push_back(n);
+  return out;
+}
+
+// The mechanical problem, in the node ids of the mesh the mechanics runs on (the solid part
+// with voids, else the whole mesh).
+struct Mechanics {
+  EvidenceLoads loads;                  // the evidence's prescribed displacements (whole-mesh ids)
+  BoundaryConditions bc;                // fixed inferior end, evidence
+  std::vector<std::string> conditions;  // one line per condition, for solve.json
+  bool voids = false;                   // the mechanics runs on `part`
+  SolidPart part;                       // voids: the solid tets and the node maps
+  ContactConstraint contact;            // skull contact (none when contact.surface is null)
+  std::unique_ptr<RigidSurface> skull;  // what contact.surface points to
+  std::set<int> meshLabels;             // labels of the mesh's tets
+  std::optional<FeModel> model;         // elements and materials
+
+  const TetMesh& feMesh(const TetMesh& mesh) const { return voids ? part.solid : mesh; }
+};
+
+// The evidence's prescribed displacements and the fixed inferior end; the undriven, unfixed
+// exterior nodes go into `contactNodes` when the skull holds them.
+void holdAndDrive(const TetMesh& mesh, const RegistrationOptions& opt, Mechanics& m, std::vector<int>& contactNodes) {
+  const std::set<int> driven(m.loads.ids.begin(), m.loads.ids.end());
+  if (opt.fixedInferiorMm > 0)
+    for (int n : inferiorEndNodes(mesh, opt.fixedLabel, opt.fixedInferiorMm))
+      if (!driven.count(n)) m.bc.fixedNodes.push_back(n);
+  for (std::size_t k = 0; k < m.loads.ids.size(); ++k)
+    m.bc.prescribed.push_back({m.loads.ids[k], m.loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
+  m.conditions = m.loads.summary;
+  if (opt.fixedInferiorMm > 0)
+    m.conditions.push_back(std::to_string(m.bc.fixedNodes.size()) + " exterior nodes fixed within " +
+                           num(opt.fixedInferiorMm) + " mm of the inferior end of label " + std::to_string(opt.fixedLabel));
+  if (!opt.skullContact) return;
+  const std::set<int> fixed(m.bc.fixedNodes.begin(), m.bc.fixedNodes.end());
+  for (int n : exteriorNodes(mesh))
+    if (!driven.count(n) && !fixed.count(n)) contactNodes.push_back(n);
+  const std::string form = opt.skullSurface == SkullSurface::Smoothed
+                               ? "the preop brain outline smoothed (B-spline of its distance, spacing " +
+                                     num(opt.skullSpacingMm) + " mm), each node at its own level"
+                               : std::string("the preop brain outline");
+  m.conditions.push_back(std::to_string(contactNodes.size()) + " exterior nodes in frictionless contact with " + form);
+}
+
+// Voids: the solid part, with the conditions and contact nodes renumbered into it.
+void splitOffVoids(const TetMesh& mesh, const RegistrationOptions& opt, Mechanics& m, std::vector<int>& contactNodes) {
+  m.voids = !opt.voidLabels.empty();
+  if (!m.voids) return;
+  m.part = solidPart(mesh, opt.voidLabels);
+  const int dropped = mapToSolid(m.part, m.bc, contactNodes);
+  if (dropped > 0) m.conditions.push_back(std::to_string(dropped) + " driven nodes inside a void left undriven");
+  std::string v;
+  for (Label l : opt.voidLabels) v += (v.empty() ? "" : ", ") + std::to_string(l);
+  m.conditions.push_back("label(s) " + v + " void: " + std::to_string(mesh.nodeCount() - m.part.solid.nodeCount()) +
+                         " inner nodes follow the walls by harmonic extension");
+}
+
+// The skull: the preop brain outline (the whole mesh's exterior), faceted or smoothed over
+// its own box; a smoothed outline passes near its nodes, not through them, so each contact
+// node keeps its rest level.
+void setUpSkullContact(const TetMesh& mesh, const RegistrationOptions& opt, std::vector<int> contactNodes,
+                       Mechanics& m) {
+  if (!opt.skullContact) return;
+  m.contact.nodes = std::move(contactNodes);
+  ContactSurfaceOptions co;
+  co.smoothed = opt.skullSurface == SkullSurface::Smoothed;
+  co.spacingMm = opt.skullSpacingMm;
+  co.threads = opt.threads;
+  co.gridBox = ContactSurfaceOptions::GridBox::Surface;
+  co.restLevels = ContactSurfaceOptions::RestLevels::AllNodes;
+  co.name = "the preop brain outline";
+  m.skull = makeContactSurface(exteriorSurface(mesh), m.feMesh(mesh).X, co, m.contact);
+}
+
+Mechanics setUpMechanics(const TetMesh& mesh, const IntraopEvidence& ev, const RegistrationOptions& opt,
+                         const StageLog& log) {
+  Mechanics m;
+  m.loads = evidenceLoads(ev, mesh, opt.evidence);
+  for (const auto& s : m.loads.summary) log.say(s);
+  std::vector<int> contactNodes;  // whole-mesh ids until the voids are split off
+  holdAndDrive(mesh, opt, m, contactNodes);
+  splitOffVoids(mesh, opt, m, contactNodes);
+  setUpSkullContact(mesh, opt, std::move(contactNodes), m);
+  m.meshLabels = std::set<int>(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
+  std::vector<RegionMaterial> regions;
+  for (int l : m.meshLabels) {
+    if (opt.voidLabels.count(static_cast<Label>(l))) continue;
+    regions.push_back({l, labelMaterial(opt, static_cast<Label>(l)), 1.0e-3});
+  }
+  FeModelOptions fo;
+  fo.formulation = opt.element;
+  fo.threads = opt.threads;
+  m.model.emplace(m.feMesh(mesh), regions, fo);
+  return m;
+}
+
+// --- solve -------------------------------------------------------------------------------
+
+// Newton runs with its defaults; dynamic relaxation to the options' error bound, reporting
+// its progress as the solve stage's.
+SolverChoice registrationSolverChoice(const RegistrationOptions& opt) {
+  SolverChoice c;
+  c.kind = solverKind(opt.solver);
+  c.verbose = opt.verbose;
+  if (c.kind == SolverKind::DynamicRelaxation) {
+    c.toleranceMm = opt.toleranceMm;
+    if (opt.progress) c.progress = [&opt](double f) { opt.progress("solve", f); };
+  }
+  return c;
+}
+
+// Vertex displacements of the whole mesh from the solver's (quadratic: midside nodes
+// dropped; voids filled).
+Eigen::Matrix3Xd meshDisplacement(const TetMesh& mesh, const Mechanics& m, const Eigen::Matrix3Xd& uFe) {
+  return m.voids ? fillVoids(mesh, m.part, uFe) : Eigen::Matrix3Xd(uFe.leftCols(mesh.nodeCount()));
+}
+
+void writeJson(const nlohmann::json& j, const fs::path& path) {
+  writeAtomically(path, [&](const fs::path& tmp) {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f) throw OutputError(path.string() + ": write failed");
+  });
+}
+
+// After a failed solve only solve.json is written: nothing of an earlier run may remain
+// beside it looking valid.
+std::vector<fs::path> commitSolveJsonOnly(OutputStaging& staging) {
+  std::vector<std::string> stale;
+  for (const char* name : output_names::registration)
+    if (std::string(name) != output_names::solveJson) stale.push_back(name);
+  staging.removeStale(stale);
+  return staging.commit();
+}
+
+// --- warp --------------------------------------------------------------------------------
+
+std::string vacatedNote(std::size_t voxels) {
+  return std::to_string(voxels) + " voxels the brain vacated (inside the preop mesh, outside the "
+         "deformed one, e.g. under the craniotomy) are label 0 and intensity 0 in the warped T1 and "
+         "labels; the displacement field keeps d = 0 there";
+}
+
+// --- report and write ----------------------------------------------------------------------
+
+// The files written while the report is computed: the images and fields (zlib, HDF5) and
+// the meshes, on two threads. Every file is named before they start: the staging list is
+// touched by one thread at a time (writeWarpOutputs names its own before it writes).
+class BackgroundWrites {
+ public:
+  BackgroundWrites(const WarpResult& w, const std::vector<SegmentInfo>& segments, const TetMesh& mesh,
+                   const TetMesh& deformed, const Eigen::Matrix3Xd& u, const fs::path& preopVtu,
+                   const fs::path& intraopVtu, OutputStaging& staging) {
+    warp_ = std::async(std::launch::async, [&w, &segments, &staging] { writeWarpOutputs(w, segments, staging); });
+    meshes_ = std::async(std::launch::async, [&mesh, &deformed, &u, preopVtu, intraopVtu] {
+      MeshFields mf;
+      mf.point.push_back({"displacement", u});
+      writeMeshVtu(mesh, preopVtu, mf);
+      writeMeshVtu(deformed, intraopVtu, mf);
+    });
+  }
+  // Waits for both, rethrowing their errors (a destroyed future waits too, e.g. on a throw).
+  void wait() {
+    warp_.get();
+    meshes_.get();
+  }
+
+ private:
+  std::future<void> warp_, meshes_;
+};
+
+std::vector<StructureSpec> structureSpecs(const std::vector<SegmentInfo>& segments) {
+  std::vector<StructureSpec> specs;
+  for (const auto& s : segments) specs.push_back({s.value, s.name});
+  return specs;
+}
+
+// Landmark errors through the field, when the evidence has landmark pairs (else none).
+std::vector<LandmarkError> landmarkReport(const IntraopEvidence& ev, const DisplacementImage& field) {
+  if (ev.preopLandmarks.empty()) return {};
+  return landmarkErrors(readPointList(ev.preopLandmarks), readPointList(ev.intraopLandmarks), field,
+                        ev.preopLandmarks.string(), ev.intraopLandmarks.string());
+}
+
+// The report's summary of the solved state: displacement, min J, evidence, driven nodes.
+void summariseSolution(RegistrationReport& rep, const Eigen::Matrix3Xd& u, const SolveReport& solve,
+                       const EvidenceLoads& loads) {
+  const Eigen::VectorXd un = u.colwise().norm();
+  rep.maxDisplacementMm = un.maxCoeff();
+  rep.meanDisplacementMm = un.mean();
+  rep.minJacobian = solve.minJ;
+  for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
+  rep.drivenNodes = loads.ids.size();
+}
+
+// The figures through the figure label's predicted COG, over the intraop T1 (else the
+// warped preop T1), with the ventricles' and the figure label's contours.
+void writeFigures(RegistrationReport& rep, const RegistrationOptions& opt, const LabelImage& labels,
+                  const InputImages& images, const WarpResult& w, const std::array<fs::path, 3>& files) {
+  RegistrationFigures f;
+  f.background = images.haveIntraopT1 ? &images.intraopT1 : &w.warped;
+  f.field = &w.field;
+  f.preopLabels = &labels;
+  f.predictedLabels = &w.warpedLabels;
+  f.intraopLabels = images.observedLabels();
+  f.contourLabels = {Label(2), opt.figureLabel};
+  f.centre = figureCentre(rep.structures, opt.figureLabel, images.grid);
+  writeRegistrationFigures(f, files);
+  rep.figures.assign(output_names::figures.begin(), output_names::figures.end());
+}
+
 }  // namespace
+
+SolverKind solverKind(RegistrationSolver s) {
+  return s == RegistrationSolver::Newton ? SolverKind::Newton : SolverKind::DynamicRelaxation;
+}
 
 Material labelMaterial(const RegistrationOptions& o, Label l) {
   if (const auto it = o.materials.find(l); it != o.materials.end()) return it->second;
@@ -95,261 +421,72 @@ Material labelMaterial(const RegistrationOptions& o, Label l) {
 }
 
 RegistrationOutcome runRegistration(const RegistrationInputs& in, const RegistrationOptions& opt, const fs::path& outDir) {
+  checkOptions(in, opt);
   RegistrationOutcome outcome;
   RegistrationReport& rep = outcome.report;
-  auto stage = [&](const char* name, Clock::time_point t0) {
-    rep.timings.push_back({name, since(t0)});
-    if (opt.progress) opt.progress(name, 1.0);
-    if (opt.verbose) std::fprintf(stderr, "[register] %-8s %7.2f s\n", name, rep.timings.back().seconds);
-  };
-  auto begin = [&](const char* name) {
-    if (opt.progress) opt.progress(name, 0.0);
-    return Clock::now();
-  };
-  auto say = [&](const std::string& s) {
-    if (opt.verbose) std::fprintf(stderr, "[register] %s\n", s.c_str());
-  };
-  if (in.preopImage.empty()) throw InputError("--preop: the preop image is required");
-  if (in.preopLabels.empty()) throw InputError("--labels: the preop labelmap is required");
-  // Three attempts at Newton against the faceted outline stalled or cycled (docs/benchmarks.md):
-  // refuse at once instead of load-stepping for many minutes without converging.
-  if (opt.solver == RegistrationSolver::Newton && opt.skullContact && opt.skullSurface == SkullSurface::Faceted)
-    throw InputError("--solver newton (scene model.solver) needs --skull-surface smoothed (scene model.skull_surface: "
-                     "\"smoothed\") or --no-contact (scene model.skull_contact: false): Newton does not converge with the "
-                     "skull contact on the faceted preop brain outline");
-  if (!(opt.skullSpacingMm > 0)) throw InputError("--skull-spacing-mm (scene model.skull_spacing_mm): must be > 0");
-  for (const auto& [l, k] : opt.relativeStiffness)
-    if (!(k > 0) || !std::isfinite(k))
-      throw InputError("relative stiffness of label " + std::to_string(l) +
-                       " (--tumour-stiffness, scene model.relative_stiffness): must be positive and finite");
+  StageLog log(opt, rep.timings);
 
-  // --- read ------------------------------------------------------------------------
-  auto t = begin("read");
-  // The inputs are independent files, mostly zlib inflate: read them concurrently (their
-  // errors are reported labelmap first, then the images); the mesh needs only the preop
-  // labelmap, so the images are waited for after meshing.
-  auto async = [](auto f) { return std::async(std::launch::async, f); };
-  const bool haveIntraopLabels = !in.intraopLabels.empty();
-  auto preopRead = async([&] { return readScalarImage(in.preopImage); });
-  auto labelsRead = async([&] { return readLabelImage(in.preopLabels); });
-  auto intraopLabelsRead = async([&] { return haveIntraopLabels ? readLabelImage(in.intraopLabels) : LabelImage{}; });
-  // The intraop image gives the output grid and the figures' background (read once, here).
-  auto intraopRead = async([&] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
-  const LabelImage labels = labelsRead.get();
-  requireLabels(labels, opt.meshLabels, in.preopLabels.string());
-  const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
-  for (Label l : opt.voidLabels)
-    if (!meshLabelsIn.count(l))
-      throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels");
-  if (opt.voidLabels.size() >= meshLabelsIn.size()) throw InputError("void labels: every meshed label is a void");
-  stage("read", t);
+  log.begin("read");
+  PendingImages pending;
+  const LabelImage labels = readInputs(in, opt, pending);
+  log.end();
 
-  // --- mesh ------------------------------------------------------------------------
-  t = begin("mesh");
-  ImageMeshOptions mo;
-  mo.sizeMm = opt.meshSizeMm;
-  mo.labels = opt.meshLabels;
-  mo.labelSizeMm = opt.labelSizeMm;
-  mo.refine = opt.refine;
-  if (opt.evidenceRefineMm > 0)
-    if (const auto ball = evidenceBall(in.evidence, 15.0, opt.evidenceRefineMm)) mo.refine.push_back(*ball);
-  const TetMesh mesh = meshLabelImage(labels, mo);
-  stage("mesh", t);
-  say(std::to_string(mesh.nodeCount()) + " nodes, " + std::to_string(mesh.tetCount()) + " tets");
+  log.begin("mesh");
+  const ImageMeshOptions meshing = meshOptions(in.evidence, opt);
+  const TetMesh mesh = meshLabelImage(labels, meshing);
+  log.end();
+  log.say(std::to_string(mesh.nodeCount()) + " nodes, " + std::to_string(mesh.tetCount()) + " tets");
 
-  // --- loads -----------------------------------------------------------------------
-  t = begin("setup");
-  // The images were read while CGAL meshed on one core.
-  const ScalarImage preop = preopRead.get();
-  const LabelImage intraopLabels = intraopLabelsRead.get();
-  const ScalarImage intraopT1 = intraopRead.get();
-  ImageGeometry grid = preop.geometry;
-  if (!in.intraopImage.empty()) grid = intraopT1.geometry;
-  else if (haveIntraopLabels) grid = intraopLabels.geometry;
-  const EvidenceLoads loads = evidenceLoads(in.evidence, mesh, opt.evidence);
-  for (const auto& s : loads.summary) say(s);
-  const std::set<int> driven(loads.ids.begin(), loads.ids.end());
-  BoundaryConditions bc;
-  if (opt.fixedInferiorMm > 0)
-    for (int n : inferiorEndNodes(mesh, opt.fixedLabel, opt.fixedInferiorMm))
-      if (!driven.count(n)) bc.fixedNodes.push_back(n);
-  for (std::size_t k = 0; k < loads.ids.size(); ++k)
-    bc.prescribed.push_back({loads.ids[k], loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
-  std::vector<std::string> conditions = loads.summary;
-  if (opt.fixedInferiorMm > 0)
-    conditions.push_back(std::to_string(bc.fixedNodes.size()) + " exterior nodes fixed within " +
-                         num(opt.fixedInferiorMm) + " mm of the inferior end of label " + std::to_string(opt.fixedLabel));
-  std::unique_ptr<RigidSurface> skull;
-  ContactConstraint contact;
-  if (opt.skullContact) {
-    const TriangleSurface outline = exteriorSurface(mesh);
-    skull = makeRigidSurface(outline);
-    std::string form = "the preop brain outline";
-    if (opt.skullSurface == SkullSurface::Smoothed) {
-      SmoothedSurfaceOptions so;
-      so.spacing = opt.skullSpacingMm;
-      so.threads = opt.threads;
-      skull = std::make_unique<SmoothedSurface>(*skull, outline.V.rowwise().minCoeff(), outline.V.rowwise().maxCoeff(), so);
-      form = "the preop brain outline smoothed (B-spline of its distance, spacing " + num(so.spacing) +
-             " mm), each node at its own level";
-    }
-    const std::set<int> fixed(bc.fixedNodes.begin(), bc.fixedNodes.end());
-    for (int n : exteriorNodes(mesh))
-      if (!driven.count(n) && !fixed.count(n)) contact.nodes.push_back(n);
-    contact.surface = skull.get();
-    conditions.push_back(std::to_string(contact.nodes.size()) + " exterior nodes in frictionless contact with " + form);
-  }
-  std::set<int> meshLabelSet(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
-  // Voids: the mechanics runs on the solid tets only (node ids mapped both ways).
-  const bool voids = !opt.voidLabels.empty();
-  const SolidPart part = voids ? solidPart(mesh, opt.voidLabels) : SolidPart{};
-  if (voids) {
-    const int dropped = mapToSolid(part, bc, contact.nodes);
-    if (dropped > 0) conditions.push_back(std::to_string(dropped) + " driven nodes inside a void left undriven");
-    std::string v;
-    for (Label l : opt.voidLabels) v += (v.empty() ? "" : ", ") + std::to_string(l);
-    conditions.push_back("label(s) " + v + " void: " + std::to_string(mesh.nodeCount() - part.solid.nodeCount()) +
-                         " inner nodes follow the walls by harmonic extension");
-  }
-  const TetMesh& feMesh = voids ? part.solid : mesh;
-  // A smoothed outline passes near its nodes, not through them: each keeps its rest level.
-  if (opt.skullContact && opt.skullSurface == SkullSurface::Smoothed) setRestLevels(contact, feMesh.X);
-  std::vector<RegionMaterial> regions;
-  for (int l : meshLabelSet) {
-    if (opt.voidLabels.count(static_cast<Label>(l))) continue;
-    regions.push_back({l, labelMaterial(opt, static_cast<Label>(l)), 1.0e-3});
-  }
-  FeModelOptions fo;
-  fo.formulation = opt.element;
-  fo.threads = opt.threads;
-  const FeModel model(feMesh, regions, fo);
-  stage("setup", t);
+  log.begin("setup");
+  const InputImages images = awaitImages(pending, in);  // read while CGAL meshed on one core
+  const Mechanics mech = setUpMechanics(mesh, in.evidence, opt, log);
+  log.end();
 
-  // --- solve -----------------------------------------------------------------------
-  t = begin("solve");
+  log.begin("solve");
   Eigen::Matrix3Xd uFe;
-  if (opt.solver == RegistrationSolver::Newton) {
-    NewtonOptions no;
-    no.contact = contact;
-    no.verbose = opt.verbose;
-    outcome.solve = solveNewton(model, bc, uFe, no);
-  } else {
-    DynamicRelaxationOptions dro;
-    dro.tolerance = opt.toleranceMm;
-    dro.contact = contact;
-    dro.verbose = opt.verbose;
-    if (opt.progress) dro.progress = [&](double f) { opt.progress("solve", f); };
-    outcome.solve = solveDynamicRelaxation(model, bc, uFe, dro);
-  }
-  // Vertex displacements of the whole mesh (quadratic: midside nodes dropped; voids filled).
-  const Eigen::Matrix3Xd u = voids ? fillVoids(mesh, part, uFe) : Eigen::Matrix3Xd(uFe.leftCols(mesh.nodeCount()));
-  stage("solve", t);
-  say(outcome.solve.message);
+  outcome.solve = runSolver(registrationSolverChoice(opt), *mech.model, mech.bc, mech.contact, uFe);
+  const Eigen::Matrix3Xd u = meshDisplacement(mesh, mech, uFe);
+  log.end();
+  log.say(outcome.solve.message);
 
   OutputStaging staging(outDir);
-  const nlohmann::json sj = solveJson(outcome.solve, loads, conditions, model.nodeCount(), model.elementCount(), opt);
-  writeJson(sj, staging.file("solve.json"));
+  writeJson(solveJson(outcome.solve, mech.loads, mech.conditions, mech.model->nodeCount(), mech.model->elementCount(), opt),
+            staging.file(output_names::solveJson));
   if (!outcome.solve.converged()) {
-    // Only solve.json: nothing of an earlier run may remain beside it looking valid.
-    staging.removeStale({"warped_t1.nrrd", "warped_labels.nrrd", "warped_labels.seg.nrrd", "displacement_field.h5",
-                         "displacement_field.nrrd", "mesh_preop.vtu", "mesh_intraop.vtu", "report.json", "report.md",
-                         "report_structures.tsv", "report_structures.schema.tsv", "report_timings.tsv",
-                         "report_timings.schema.tsv", "report_landmarks.tsv", "report_landmarks.schema.tsv",
-                         "cog_preop.mrk.json", "cog_predicted.mrk.json", "cog_observed.mrk.json", "figure_axial.png",
-                         "figure_coronal.png", "figure_displacement.png"});
-    outcome.written = staging.commit();
+    outcome.written = commitSolveJsonOnly(staging);
     return outcome;
   }
 
-  // --- warp ------------------------------------------------------------------------
-  t = begin("warp");
-  const WarpResult w = warpStage(mesh, u, grid, preop, &labels, opt.interpolation);
-  const DisplacementImage& field = w.field;
-  const ScalarImage& warped = w.warped;
-  const LabelImage& warpedLabels = w.warpedLabels;
-  if (w.vacatedVoxels > 0)
-    rep.notes.push_back(std::to_string(w.vacatedVoxels) + " voxels the brain vacated (inside the preop mesh, outside the "
-                        "deformed one, e.g. under the craniotomy) are label 0 and intensity 0 in the warped T1 and "
-                        "labels; the displacement field keeps d = 0 there");
-  stage("warp", t);
+  log.begin("warp");
+  const WarpResult w = warpStage(mesh, u, images.grid, images.preop, &labels, opt.interpolation);
+  if (w.vacatedVoxels > 0) rep.notes.push_back(vacatedNote(w.vacatedVoxels));
+  log.end();
 
-  // --- report, with the outputs written beside it -----------------------------------
-  // The images and fields (zlib, HDF5) and the meshes are written on other threads while
-  // the report is computed. Every file is named first: the staging list is touched by one
-  // thread at a time (writeWarpOutputs names its own before it starts writing). "write" is
-  // the writing left after the report.
+  // The report is computed while the warp outputs and the meshes are written; "write" is
+  // the writing left after it.
   const std::vector<SegmentInfo> segments = segmentInfos(opt.meshLabels, opt.names);
-  const fs::path preopVtu = staging.file("mesh_preop.vtu"), intraopVtu = staging.file("mesh_intraop.vtu");
-  const std::array<fs::path, 3> figureFiles =
-      opt.figures ? std::array<fs::path, 3>{staging.file("figure_axial.png"), staging.file("figure_coronal.png"),
-                                            staging.file("figure_displacement.png")}
-                  : std::array<fs::path, 3>{};
+  const fs::path preopVtu = staging.file(output_names::meshPreop), intraopVtu = staging.file(output_names::meshIntraop);
+  std::array<fs::path, 3> figureFiles;
+  if (opt.figures)
+    for (std::size_t k = 0; k < figureFiles.size(); ++k) figureFiles[k] = staging.file(output_names::figures[k]);
   TetMesh deformed = mesh;
   deformed.X += u;
-  t = begin("report");
-  auto warpFiles = std::async(std::launch::async, [&] { writeWarpOutputs(w, segments, staging); });
-  auto meshFiles = std::async(std::launch::async, [&] {
-    MeshFields mf;
-    mf.point.push_back({"displacement", u});
-    writeMeshVtu(mesh, preopVtu, mf);
-    writeMeshVtu(deformed, intraopVtu, mf);
-  });  // on a throw below, ~future waits for both threads
+  log.begin("report");
+  BackgroundWrites writes(w, segments, mesh, deformed, u, preopVtu, intraopVtu, staging);
   rep.caseName = "brainshift registration of " + in.preopImage.filename().string();
-  std::vector<StructureSpec> specs;
-  for (const auto& s : segments) specs.push_back({s.value, s.name});
-  rep.structures = structureReports(labels, warpedLabels, haveIntraopLabels ? &intraopLabels : nullptr, specs);
-  {
-    // A structure partly outside the output grid has the COG of its visible part only:
-    // compare its voxels there with its deformed mesh volume (compression is not a crop).
-    std::map<Label, double> visible, deformedVolume;
-    for (Label l : warpedLabels.data) visible[l] += grid.voxelVolume();
-    for (int e = 0; e < deformed.tetCount(); ++e)
-      deformedVolume[static_cast<Label>(deformed.labels[e])] += tetVolume(deformed, e);
-    for (const auto& st : rep.structures) {
-      const double v = deformedVolume[st.label];
-      const double fraction = v > 0 ? visible[st.label] / v : 1.0;
-      if (fraction < 0.98)
-        rep.notes.push_back(st.name + ": only " + std::to_string(static_cast<int>(std::lround(100 * fraction))) +
-                            " % of it lies in the output field of view; its centres of gravity are those of that part");
-    }
-  }
-  if (!in.evidence.preopLandmarks.empty())
-    rep.landmarks = landmarkErrors(readPointList(in.evidence.preopLandmarks),
-                                   readPointList(in.evidence.intraopLandmarks), field,
-                                   in.evidence.preopLandmarks.string(), in.evidence.intraopLandmarks.string());
-  const Eigen::VectorXd un = u.colwise().norm();
-  rep.maxDisplacementMm = un.maxCoeff();
-  rep.meanDisplacementMm = un.mean();
-  rep.minJacobian = outcome.solve.minJ;
-  for (std::size_t k = 0; k < loads.summary.size(); ++k) rep.evidence += (k ? "; " : "") + loads.summary[k];
-  rep.drivenNodes = loads.ids.size();
-  rep.modelled = modelledSummary(opt, model.elementCount(), mo.refine, meshLabelSet, outcome.solve.iterations);
+  rep.structures = structureReports(labels, w.warpedLabels, images.observedLabels(), structureSpecs(segments));
+  for (auto& note : fieldOfViewNotes(rep.structures, w.warpedLabels, deformed)) rep.notes.push_back(std::move(note));
+  rep.landmarks = landmarkReport(in.evidence, w.field);
+  summariseSolution(rep, u, outcome.solve, mech.loads);
+  rep.modelled = modelledSummary(opt, mech.model->elementCount(), meshing.refine, mech.meshLabels, outcome.solve.iterations);
+  if (opt.figures) writeFigures(rep, opt, labels, images, w, figureFiles);
+  log.end();
 
-  if (opt.figures) {
-    Eigen::Vector3d centre = grid.indexToPhysical(Eigen::Vector3d(grid.size[0], grid.size[1], grid.size[2]) / 2);
-    for (const auto& s : rep.structures)
-      if (s.label == opt.figureLabel) centre = s.predictedCog;
-    const ScalarImage* background = in.intraopImage.empty() ? &warped : &intraopT1;
-    std::vector<ContourLayer> contours;
-    for (Label l : {Label(2), opt.figureLabel}) {
-      contours.push_back({&labels, l, {255, 60, 60}});           // preop: red
-      contours.push_back({&warpedLabels, l, {60, 255, 60}});     // predicted: green
-      if (haveIntraopLabels) contours.push_back({&intraopLabels, l, {80, 160, 255}});  // intraop: blue
-    }
-    SectionOptions so;
-    so.pixelMm = 0.5;  // 321 px across the 160 mm view
-    writeSectionFigure(*background, contours, centre, SectionPlane::Axial, figureFiles[0], so);
-    writeSectionFigure(*background, contours, centre, SectionPlane::Coronal, figureFiles[1], so);
-    writeDisplacementFigure(field, contours, centre, SectionPlane::Coronal, figureFiles[2], so);
-    rep.figures = {"figure_axial.png", "figure_coronal.png", "figure_displacement.png"};
-  }
-  stage("report", t);
-  t = begin("write");
-  warpFiles.get();
-  meshFiles.get();
-  stage("write", t);
+  log.begin("write");
+  writes.wait();
+  log.end();
   // The report's own files go in last (they state every stage's time, their own excluded).
-  const ReportFiles rf = writeReport(rep, staging.directory(), "report");
+  const ReportFiles rf = writeReport(rep, staging.directory(), output_names::reportBase);
   for (const auto& f : rf.files) staging.adopt(f.filename().string());
   outcome.written = staging.commit();
   return outcome;

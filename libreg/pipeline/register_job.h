@@ -15,6 +15,7 @@
 #include "materials/material.h"
 #include "mesh/image_mesher.h"
 #include "pipeline/intraop_evidence.h"
+#include "pipeline/solver_run.h"
 #include "report/registration_report.h"
 #include "warp/resample.h"
 
@@ -41,10 +42,9 @@ enum class SkullSurface {
   Smoothed,  ///< the tricubic B-spline of the outline's signed distance (C²: Newton converges on it; SmoothedSurface)
 };
 
-/// Model and output choices; the defaults are those the speed-against-error benchmark
-/// supports (docs/benchmarks.md).
+/// Model and output choices, with their defaults (register_job.cpp gives the reasons for them).
 struct RegistrationOptions {
-  double meshSizeMm = 5.0;                 ///< CGAL cell size, mm (5: on the speed-against-error Pareto front, docs/benchmarks.md)
+  double meshSizeMm = 5.0;                 ///< CGAL cell size, mm
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding meshSizeMm, mm
   std::vector<RefinementBall> refine;      ///< LPS balls meshed finer (local refinement)
   double evidenceRefineMm = 0;             ///< > 0: cell size within the ball around the evidence (surface or landmarks) plus 15 mm, mm
@@ -60,8 +60,7 @@ struct RegistrationOptions {
   /// (scaledStiffness): the tumour 3× (DESIGN.md §6), whichever law the parenchyma uses.
   std::map<Label, double> relativeStiffness{{3, 3.0}};
   /// Material of meshed labels not in `materials`: Ogden, the seed's brain law (E 1200 Pa,
-  /// α = −4.7, ν 0.49). On all five synthetic presets it beats the bi-modular law on the worst
-  /// COG error and the field p95 for 0–0.27 s more (docs/benchmarks.md, "Material").
+  /// α = −4.7, ν 0.49).
   Material parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
   /// Meshed labels left out of the mechanics (fluid-filled cavities, e.g. ventricles as
   /// voids): their walls move freely, and their inner nodes follow the walls by harmonic
@@ -70,12 +69,11 @@ struct RegistrationOptions {
   Label fixedLabel = 4;                    ///< label whose inferior end is fixed (brainstem); absent: the mesh's inferior end
   double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm; 0: none (the evidence and the skull alone hold the brain)
   bool skullContact = true;                ///< undriven exterior nodes slide frictionlessly inside the preop brain outline
-  /// The outline's form in the contact; Newton needs Smoothed (on the faceted outline its
-  /// contact updates cycle, docs/benchmarks.md).
+  /// The outline's form in the contact. Newton needs Smoothed: runRegistration refuses
+  /// Newton with Faceted contact (InputError).
   SkullSurface skullSurface = SkullSurface::Faceted;
-  /// Smoothed: B-spline grid spacing, mm. The outline's edges are rounded over ~2 spacings
-  /// (1 mm: close to the faceted outline, narrower than the interhemispheric fissure); the
-  /// grid's set-up takes ~2 s at 1 mm, ~0.4 s at 2 mm (docs/benchmarks.md).
+  /// Smoothed: B-spline grid spacing, mm (> 0). The outline's edges are rounded over ~2
+  /// spacings; a finer grid takes longer to set up.
   double skullSpacingMm = 1.0;
   double toleranceMm = 0.01;               ///< dynamic-relaxation displacement error bound, mm
   EvidenceOptions evidence;                ///< surface projection limits
@@ -94,6 +92,9 @@ struct RegistrationOutcome {
   RegistrationReport report;               ///< the report written (empty structures if the solve failed)
   std::vector<std::filesystem::path> written;  ///< files written into the output directory
 };
+
+/// The pipeline's solver kind of a registration solver (runSolver).
+SolverKind solverKind(RegistrationSolver solver);
 
 /// The material of meshed label `l`: its `materials` entry, else `parenchyma` scaled by its
 /// `relativeStiffness` (1 when absent).

@@ -7,16 +7,6 @@
 
 namespace brainshift {
 
-const char* elementName(TetFormulation f) {
-  switch (f) {
-    case TetFormulation::Linear: return "linear";
-    case TetFormulation::NodalAveragedPressure: return "averaged-pressure";
-    case TetFormulation::Quadratic: return "quadratic";
-    case TetFormulation::QuadraticMeanDilatation: return "quadratic-mean-dilatation";
-  }
-  return "?";
-}
-
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", v);
@@ -45,7 +35,7 @@ nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const
   for (const auto& p : s.timings) phases[p.name] = p.seconds;
   nlohmann::json j = {{"status", toString(s.status)},     {"converged", s.converged()},
                       {"message", s.message},
-                      {"solver", o.solver == RegistrationSolver::Newton ? "newton" : "dynamic-relaxation"},
+                      {"solver", toString(solverKind(o.solver))},
                       {"element", elementName(o.element)}, {"iterations", s.iterations},
                       {"error_estimate_mm", s.errorEstimate}, {"residual_uN", s.residual},
                       {"min_J", s.minJ},                  {"nodes", nodes},

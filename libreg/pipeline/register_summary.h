@@ -10,11 +10,9 @@
 #include "mesh/image_mesher.h"
 #include "pipeline/intraop_evidence.h"
 #include "pipeline/register_job.h"
+#include "pipeline/solver_run.h"
 
 namespace brainshift {
-
-/// Name of a tet formulation as the CLI spells it ("averaged-pressure", ...).
-const char* elementName(TetFormulation f);
 
 /// %g formatting.
 std::string num(double v);

@@ -298,21 +298,26 @@ Scene parseScene(const std::string& text, const fs::path& source) {
   if (top.has("solver")) {
     JsonObject o(top.value("solver"), top.path("solver"));
     auto& v = s.solver;
-    v.type = o.string("type", v.type);
-    if (v.type != "dynamic-relaxation" && v.type != "newton" && v.type != "explicit")
-      o.fail("type", "unknown solver '" + v.type + "' (dynamic-relaxation, newton, explicit)");
+    const std::string type = o.string("type", toString(v.type));
+    if (type == "dynamic-relaxation") v.type = SolverKind::DynamicRelaxation;
+    else if (type == "newton") v.type = SolverKind::Newton;
+    else if (type == "explicit") v.type = SolverKind::Explicit;
+    else o.fail("type", "unknown solver '" + type + "' (dynamic-relaxation, newton, explicit)");
     // A key of another solver would be ignored: name it instead of letting it look effective.
-    const std::pair<const char*, const char*> scoped[] = {
-        {"tolerance_mm", "dynamic-relaxation"}, {"load_steps", "newton"},        {"max_factor_gb", "newton"},
-        {"factor_threads", "newton"},           {"linear_solver", "newton"},     {"duration_s", "explicit"},      {"damping_per_s", "explicit"},
-        {"ramp_shape", "explicit"},             {"ramp_s", "explicit"},          {"ramp_rate_mm_s", "explicit"},
-        {"mass_scale", "explicit"},             {"history_interval_s", "explicit"}};
-    for (const auto& [key, type] : scoped)
-      if (v.type != type && o.has(key))
-        o.fail(key, std::string("applies to solver type '") + type + "' only, not '" + v.type + "'");
-    v.element = o.string("element", v.element);
-    if (v.element != "averaged-pressure" && v.element != "linear" && v.element != "quadratic")
-      o.fail("element", "unknown element '" + v.element + "' (averaged-pressure, linear, quadratic)");
+    using K = SolverKind;
+    const std::pair<const char*, SolverKind> scoped[] = {
+        {"tolerance_mm", K::DynamicRelaxation}, {"load_steps", K::Newton},     {"max_factor_gb", K::Newton},
+        {"factor_threads", K::Newton},          {"linear_solver", K::Newton},  {"duration_s", K::Explicit},
+        {"damping_per_s", K::Explicit},         {"ramp_shape", K::Explicit},   {"ramp_s", K::Explicit},
+        {"ramp_rate_mm_s", K::Explicit},        {"mass_scale", K::Explicit},   {"history_interval_s", K::Explicit}};
+    for (const auto& [key, kind] : scoped)
+      if (v.type != kind && o.has(key))
+        o.fail(key, std::string("applies to solver type '") + toString(kind) + "' only, not '" + toString(v.type) + "'");
+    const std::string element = o.string("element", elementName(v.element));
+    if (element == "averaged-pressure") v.element = TetFormulation::NodalAveragedPressure;
+    else if (element == "linear") v.element = TetFormulation::Linear;
+    else if (element == "quadratic") v.element = TetFormulation::Quadratic;
+    else o.fail("element", "unknown element '" + element + "' (averaged-pressure, linear, quadratic)");
     v.toleranceMm = o.number("tolerance_mm", v.toleranceMm);
     if (!(v.toleranceMm > 0)) o.fail("tolerance_mm", "must be > 0");
     v.maxIterations = o.integer("max_iterations", v.maxIterations);
@@ -323,22 +328,24 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (!(v.maxFactorGb >= 0)) o.fail("max_factor_gb", "must be ≥ 0 (0: ¾ of the available memory)");
     v.factorThreads = o.integer("factor_threads", v.factorThreads);
     if (v.factorThreads < 0) o.fail("factor_threads", "must be ≥ 0 (0: automatic)");
-    v.linearSolver = o.string("linear_solver", v.linearSolver);
-    if (NewtonLinearSolver parsed; !parseNewtonLinearSolver(v.linearSolver, parsed))
-      o.fail("linear_solver", "unknown linear solver '" + v.linearSolver + "' (auto, direct, iterative)");
+    const std::string linearSolver = o.string("linear_solver", "auto");
+    if (!parseNewtonLinearSolver(linearSolver, v.linearSolver))
+      o.fail("linear_solver", "unknown linear solver '" + linearSolver + "' (auto, direct, iterative)");
     v.durationS = o.number("duration_s", v.durationS);
     if (v.durationS < 0) o.fail("duration_s", "must be ≥ 0");
-    if (v.type == "explicit" && !(v.durationS > 0)) o.fail("duration_s", "explicit dynamics needs a duration > 0");
+    if (v.type == SolverKind::Explicit && !(v.durationS > 0)) o.fail("duration_s", "explicit dynamics needs a duration > 0");
     v.dampingPerS = o.number("damping_per_s", v.dampingPerS);
     if (v.dampingPerS < 0) o.fail("damping_per_s", "must be ≥ 0");
-    v.rampShape = o.string("ramp_shape", v.rampShape);
-    if (v.rampShape != "smooth" && v.rampShape != "linear" && v.rampShape != "step")
-      o.fail("ramp_shape", "unknown ramp '" + v.rampShape + "' (smooth, linear, step)");
+    const std::string rampShape = o.string("ramp_shape", "smooth");
+    if (rampShape == "smooth") v.rampShape = TimeHistory::Shape::SmoothRamp;
+    else if (rampShape == "linear") v.rampShape = TimeHistory::Shape::LinearRamp;
+    else if (rampShape == "step") v.rampShape = TimeHistory::Shape::Constant;
+    else o.fail("ramp_shape", "unknown ramp '" + rampShape + "' (smooth, linear, step)");
     v.rampS = o.number("ramp_s", v.rampS);
     if (v.rampS < 0) o.fail("ramp_s", "must be ≥ 0");
     v.rampRateMmS = o.number("ramp_rate_mm_s", v.rampRateMmS);
     if (v.rampRateMmS < 0) o.fail("ramp_rate_mm_s", "must be ≥ 0");
-    if (v.rampRateMmS > 0 && v.rampShape != "linear") o.fail("ramp_rate_mm_s", "needs \"ramp_shape\": \"linear\"");
+    if (v.rampRateMmS > 0 && v.rampShape != TimeHistory::Shape::LinearRamp) o.fail("ramp_rate_mm_s", "needs \"ramp_shape\": \"linear\"");
     if (v.rampRateMmS > 0 && v.rampS > 0) o.fail("ramp_rate_mm_s", "give either ramp_s or ramp_rate_mm_s, not both");
     v.massScale = o.number("mass_scale", v.massScale);
     if (!(v.massScale > 0)) o.fail("mass_scale", "must be > 0");

@@ -10,8 +10,12 @@
 
 #include "core/node_selection.h"
 #include "core/tet_mesh.h"
+#include "fem/explicit_dynamics.h"
+#include "fem/fe_model.h"
+#include "fem/newton_solver.h"
 #include "materials/material.h"
 #include "mesh/image_mesher.h"
+#include "pipeline/solver_run.h"
 
 namespace brainshift {
 
@@ -56,19 +60,23 @@ struct SceneBoundaryCondition {
   std::string where;                       ///< scene key path, for error messages
 };
 
-/// Solver choice and its tolerances.
+/// Solver choice and its tolerances (scene key "solver"; the spellings are docs/scene.md's).
 struct SceneSolver {
-  std::string type = "dynamic-relaxation";  ///< "dynamic-relaxation" | "newton" | "explicit"
-  std::string element = "averaged-pressure";  ///< "averaged-pressure" | "linear" | "quadratic"
+  SolverKind type = SolverKind::DynamicRelaxation;  ///< "type": "dynamic-relaxation" | "newton" | "explicit"
+  /// "element": "averaged-pressure" (NodalAveragedPressure) | "linear" | "quadratic"
+  TetFormulation element = TetFormulation::NodalAveragedPressure;
   double toleranceMm = 0.01;                ///< DR: bound on the displacement error, mm
   int maxIterations = 0;                    ///< 0 = solver default
   int loadSteps = 0;                        ///< Newton: initial load steps (0 = adaptive default)
   double maxFactorGb = 0;                   ///< Newton: largest predicted Cholesky factor, GB (0 = ¾ of MemAvailable)
   int factorThreads = 0;                    ///< Newton: threads of the Cholesky factorisation (0 = automatic)
-  std::string linearSolver = "auto";        ///< Newton: "auto" (iterative for averaged-pressure tets, else direct), "direct", "iterative"
+  /// Newton: "auto" (iterative for averaged-pressure tets, else direct), "direct", "iterative"
+  NewtonLinearSolver linearSolver = NewtonLinearSolver::Auto;
   double durationS = 0;                     ///< explicit dynamics: simulated time, s
   double dampingPerS = 0;                   ///< explicit dynamics: mass-proportional damping, 1/s
-  std::string rampShape = "smooth";         ///< explicit dynamics: time history of loads and displacements: "smooth" | "linear" | "step"
+  /// explicit dynamics: time history of loads and displacements: "smooth" (SmoothRamp) |
+  /// "linear" (LinearRamp) | "step" (Constant)
+  TimeHistory::Shape rampShape = TimeHistory::Shape::SmoothRamp;
   double rampS = 0;                         ///< explicit dynamics: ramp duration, s (0 = duration_s; then hold)
   double rampRateMmS = 0;                   ///< explicit dynamics: linear ramp at this rate of the largest prescribed |u|, mm/s (0 = use rampS)
   double massScale = 1;                     ///< explicit dynamics: density multiplier (mass scaling for quasi-static rates)

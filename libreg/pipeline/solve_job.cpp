@@ -1,33 +1,28 @@
 #include "pipeline/solve_job.h"
 
-#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "core/units.h"
 #include "fem/boundary_conditions.h"
-#include "fem/dynamic_relaxation.h"
 #include "fem/explicit_dynamics.h"
 #include "fem/fe_model.h"
-#include "fem/newton_solver.h"
-#include "fem/smoothed_surface.h"
 #include "fem/surface_load.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
 #include "mesh/rigid_surface_aabb.h"
 #include "mesh/surface_io.h"
+#include "pipeline/contact_surface.h"
 #include "pipeline/result_fields.h"
 #include "report/tsv_table.h"
 
 namespace brainshift {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 nlohmann::json toJson(const SolveJobReport& r) {
   nlohmann::json phases = nlohmann::json::object(), stages = nlohmann::json::object();
@@ -72,18 +67,16 @@ Table historyTable(const std::vector<ExplicitSample>& h) {
   return t;
 }
 
-}  // namespace
-
-ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc,
-                                             const ContactConstraint& contact, bool verbose) {
+// Explicit dynamics of scene.solver: end time, damping, mass scaling, the ramp of every
+// load and prescribed displacement, history sampling.
+ExplicitDynamicsOptions explicitOptions(const Scene& scene, const BoundaryConditions& bc) {
   const SceneSolver& v = scene.solver;
   ExplicitDynamicsOptions o;
   o.endTime = v.durationS;
   o.damping = v.dampingPerS;
   o.massScale = v.massScale;
   TimeHistory h;
-  h.shape = v.rampShape == "linear" ? TimeHistory::Shape::LinearRamp
-                                    : v.rampShape == "step" ? TimeHistory::Shape::Constant : TimeHistory::Shape::SmoothRamp;
+  h.shape = v.rampShape;
   h.rampTime = v.rampS > 0 ? v.rampS : v.durationS;
   if (v.rampRateMmS > 0) {
     double umax = 0;
@@ -93,12 +86,34 @@ ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryC
     h.rampTime = umax / v.rampRateMmS;
   }
   o.displacementHistory = o.loadHistory = h;
-  if (v.maxIterations > 0) o.maxSteps = v.maxIterations;
   o.history.enabled = true;
   o.history.interval = v.historyIntervalS > 0 ? v.historyIntervalS : v.durationS / 1000;
-  o.contact = contact;
-  o.verbose = verbose;
   return o;
+}
+
+}  // namespace
+
+SolverChoice sceneSolverChoice(const Scene& scene, const BoundaryConditions& bc, bool verbose) {
+  const SceneSolver& v = scene.solver;
+  SolverChoice c;
+  c.kind = v.type;
+  c.verbose = verbose;
+  if (v.maxIterations > 0) c.maxIterations = v.maxIterations;
+  switch (v.type) {
+    case SolverKind::DynamicRelaxation:
+      c.toleranceMm = v.toleranceMm;
+      break;
+    case SolverKind::Newton:
+      if (v.loadSteps > 0) c.loadSteps = v.loadSteps;
+      c.maxFactorBytes = v.maxFactorGb * 1e9;
+      c.factorThreads = v.factorThreads;
+      c.linearSolver = v.linearSolver;
+      break;
+    case SolverKind::Explicit:
+      c.explicitDynamics = explicitOptions(scene, bc);
+      break;
+  }
+  return c;
 }
 
 std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMesh& mesh, int threads,
@@ -106,34 +121,18 @@ std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMes
   contact = {};
   if (!loads.hasContact) return nullptr;
   const TriangleSurface triangles = loads.contactMeshExterior ? exteriorSurface(mesh) : readSurface(loads.contactSurface);
-  std::unique_ptr<RigidSurface> surface = makeRigidSurface(triangles);
   contact.nodes = loads.contactNodes;
-  if (!loads.contactSmoothed) {
-    contact.surface = surface.get();
-    return surface;
-  }
-  // The grid covers where the nodes can go — the mesh's box grown by a fifth of its extent
-  // on every side — within the surface's box (beyond it φ is outside anyway).
-  const Eigen::Vector3d meshLo = mesh.X.rowwise().minCoeff(), meshHi = mesh.X.rowwise().maxCoeff();
-  const double grow = 0.2 * (meshHi - meshLo).maxCoeff();
-  const Eigen::Vector3d lo = (meshLo.array() - grow).max(triangles.V.rowwise().minCoeff().array());
-  const Eigen::Vector3d hi = (meshHi.array() + grow).min(triangles.V.rowwise().maxCoeff().array());
-  if (!(hi.array() > lo.array()).all())
-    throw InputError("boundary condition contact: surface_file " + loads.contactSurface.string() + " does not overlap the mesh");
-  SmoothedSurfaceOptions so;
-  so.spacing = loads.contactSpacingMm;
-  so.threads = threads;
-  auto smoothed = std::make_unique<SmoothedSurface>(*surface, lo, hi, so);
-  contact.surface = smoothed.get();
-  setRestLevels(contact, mesh.X, *surface);
-  return smoothed;
+  ContactSurfaceOptions o;
+  o.smoothed = loads.contactSmoothed;
+  o.spacingMm = loads.contactSpacingMm;
+  o.threads = threads;
+  o.gridBox = ContactSurfaceOptions::GridBox::AroundNodes;
+  o.restLevels = ContactSurfaceOptions::RestLevels::NodesOnFacets;
+  o.name = "boundary condition contact: surface_file " + loads.contactSurface.string();
+  return makeContactSurface(triangles, mesh.X, o, contact);
 }
 
-TetFormulation sceneFormulation(const Scene& scene) {
-  if (scene.solver.element == "linear") return TetFormulation::Linear;
-  if (scene.solver.element == "quadratic") return TetFormulation::Quadratic;
-  return TetFormulation::NodalAveragedPressure;
-}
+TetFormulation sceneFormulation(const Scene& scene) { return scene.solver.element; }
 
 std::vector<RegionMaterial> sceneRegions(const Scene& scene) {
   std::vector<RegionMaterial> regions;
@@ -161,7 +160,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   auto t = Clock::now();
   TetMesh mesh = scene.mesh.file.empty() ? meshLabelImage(readLabelImage(scene.mesh.labelmap), scene.mesh.meshing)
                                          : readMeshVtu(scene.mesh.file);
-  rep.stages.push_back({"mesh", since(t)});
+  rep.stages.push_back({"mesh", secondsSince(t)});
   rep.nodes = mesh.nodeCount();
   rep.tets = mesh.tetCount();
 
@@ -171,41 +170,19 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   ContactConstraint contact;
   const std::unique_ptr<RigidSurface> skull = sceneContact(loads, mesh, scene.solver.threads, contact);
   FeModelOptions mo;
-  mo.formulation = sceneFormulation(scene);
+  mo.formulation = scene.solver.element;
   mo.threads = scene.solver.threads;
   const FeModel model(mesh, sceneRegions(scene), mo);
   const BoundaryConditions bc = sceneBoundaryConditions(loads, model, mesh);
-  rep.stages.push_back({"setup", since(t)});
+  rep.stages.push_back({"setup", secondsSince(t)});
 
   t = Clock::now();
   Eigen::Matrix3Xd u;
   std::vector<ExplicitSample> history;
-  rep.solver = scene.solver.type;
-  rep.element = scene.solver.element;
-  if (scene.solver.type == "dynamic-relaxation") {
-    DynamicRelaxationOptions o;
-    o.tolerance = scene.solver.toleranceMm;
-    if (scene.solver.maxIterations > 0) o.maxIterations = scene.solver.maxIterations;
-    o.verbose = verbose;
-    o.contact = contact;
-    rep.solve = solveDynamicRelaxation(model, bc, u, o);
-  } else if (scene.solver.type == "newton") {
-    NewtonOptions o;
-    if (scene.solver.loadSteps > 0) o.initialLoadSteps = scene.solver.loadSteps;
-    if (scene.solver.maxIterations > 0) o.maxIterationsPerStep = scene.solver.maxIterations;
-    o.maxFactorBytes = scene.solver.maxFactorGb * 1e9;
-    o.factorThreads = scene.solver.factorThreads;
-    parseNewtonLinearSolver(scene.solver.linearSolver, o.linearSolver);  // validated by readScene
-    o.verbose = verbose;
-    o.contact = contact;
-    rep.solve = solveNewton(model, bc, u, o);
-  } else {
-    const ExplicitDynamicsOptions o = sceneExplicitOptions(scene, bc, contact, verbose);
-    const ExplicitDynamicsResult r = solveExplicitDynamics(model, bc, u, o);
-    rep.solve = r.report;
-    history = r.history;
-  }
-  rep.stages.push_back({"solve", since(t)});
+  rep.solver = toString(scene.solver.type);
+  rep.element = elementName(scene.solver.element);
+  rep.solve = runSolver(sceneSolverChoice(scene, bc, verbose), model, bc, contact, u, &history);
+  rep.stages.push_back({"solve", secondsSince(t)});
 
   t = Clock::now();
   std::error_code ec;
@@ -229,7 +206,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     rep.written.push_back(resultPath.string());
   }
   // A failed run's history stops at the failure: like result.vtu, written only on success.
-  if (rep.solve.converged() && scene.solver.type == "explicit" && !scene.outputs.history.empty()) {
+  if (rep.solve.converged() && scene.solver.type == SolverKind::Explicit && !scene.outputs.history.empty()) {
     const auto historyPath = resolveOut(scene.outputs.history);
     writeTsvTable(historyTable(history), historyPath);
     rep.written.push_back(historyPath.string());
@@ -237,7 +214,7 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   }
   const auto reportPath = resolveOut(scene.outputs.report);
   rep.written.push_back(reportPath.string());
-  rep.stages.push_back({"write", since(t)});
+  rep.stages.push_back({"write", secondsSince(t)});
   const nlohmann::json j = toJson(rep);
   writeAtomically(reportPath, [&](const std::filesystem::path& tmp) { std::ofstream(tmp) << j.dump(2) << "\n"; });
   return rep;

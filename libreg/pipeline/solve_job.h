@@ -11,6 +11,7 @@
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
 #include "pipeline/scene.h"
+#include "pipeline/solver_run.h"
 
 namespace brainshift {
 
@@ -31,16 +32,20 @@ struct SolveJobReport {
 std::vector<RegionMaterial> sceneRegions(const Scene& scene);
 /// Resolved scene loads in the solvers' form (pressures become consistent nodal loads of `model`).
 BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeModel& model, const TetMesh& mesh);
-/// Explicit-dynamics options of scene.solver (end time, damping, ramp, mass scaling, history
-/// sampling), with `contact` (none when contact.surface is null).
-ExplicitDynamicsOptions sceneExplicitOptions(const Scene& scene, const BoundaryConditions& bc,
-                                             const ContactConstraint& contact, bool verbose);
+/// The solver choice of scene.solver. Dynamic relaxation: its tolerance; Newton: its load
+/// steps, factor limit and threads, linear solver; explicit dynamics: end time, damping,
+/// ramp (ramp_rate_mm_s: over the largest prescribed |u| of `bc`), mass scaling, history
+/// sampling; max_iterations for all three (0: the solver's default). Throws InputError
+/// naming the scene for ramp_rate_mm_s without a non-zero prescribed displacement.
+SolverChoice sceneSolverChoice(const Scene& scene, const BoundaryConditions& bc, bool verbose);
 /// The scene's contact surface (null without contact), smoothed when the condition asks for
-/// it; `contact` gets it, the contact nodes and, smoothed, their levels (setRestLevels with
-/// the faceted surface: nodes on it keep their own level, the others meet the smoothed one).
+/// it over the mesh's box grown by a fifth on every side; `contact` gets it, the contact
+/// nodes and, smoothed, their levels (nodes on the faceted surface keep their own level, the
+/// others meet the smoothed one; makeContactSurface). Throws InputError for a surface file
+/// that does not overlap the mesh or is not a closed surface.
 std::unique_ptr<RigidSurface> sceneContact(const SceneLoads& loads, const TetMesh& mesh, int threads,
                                            ContactConstraint& contact);
-/// Element formulation named by scene.solver.element.
+/// Element formulation of scene.solver.
 TetFormulation sceneFormulation(const Scene& scene);
 
 /// Runs the scene and writes its outputs into `outDir` (created if missing), each file

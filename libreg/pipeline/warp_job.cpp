@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "mesh/mesh_io.h"
+#include "pipeline/output_names.h"
 #include "warp/displacement_field_io.h"
 
 namespace brainshift {
@@ -47,11 +48,11 @@ void writeWarpOutputs(const WarpResult& w, const std::vector<SegmentInfo>& segme
   // Files are named first (the staging list is not shared between threads); then the two
   // field files (HDF5 0.3 s, zlib NRRD 0.25 s on the default case) are written beside the
   // images. HDF5 is used by one thread only. On a throw, the futures wait for their threads.
-  const fs::path t1 = staging.file("warped_t1.nrrd");
+  const fs::path t1 = staging.file(output_names::warpedT1);
   const bool labels = !w.warpedLabels.data.empty();
-  const fs::path labelFile = labels ? staging.file("warped_labels.nrrd") : fs::path{};
-  const fs::path segFile = labels ? staging.file("warped_labels.seg.nrrd") : fs::path{};
-  const fs::path h5 = staging.file("displacement_field.h5"), nrrd = staging.file("displacement_field.nrrd");
+  const fs::path labelFile = labels ? staging.file(output_names::warpedLabels) : fs::path{};
+  const fs::path segFile = labels ? staging.file(output_names::warpedSegmentation) : fs::path{};
+  const fs::path h5 = staging.file(output_names::fieldH5), nrrd = staging.file(output_names::fieldNrrd);
   auto h5Write = std::async(std::launch::async, [&] { writeDisplacementFieldH5(w.field, h5); });
   auto nrrdWrite = std::async(std::launch::async, [&] { writeDisplacementFieldNrrd(w.field, nrrd); });
   writeScalarImage(w.warped, t1);

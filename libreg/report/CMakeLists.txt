@@ -1,11 +1,13 @@
 # Report layer: statistics, overlap, tables, markups and figures. It sees images, points
 # and numbers only (no fem/mesh dependency); ITK stays private.
 add_library(reg_report STATIC
+  field_of_view.cpp
   figures.cpp
   label_overlap.cpp
   label_statistics.cpp
   landmark_error.cpp
   markups_io.cpp
+  registration_figures.cpp
   report_tables.cpp
   structure_report.cpp
   tsv_table.cpp)

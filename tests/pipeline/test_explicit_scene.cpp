@@ -59,7 +59,7 @@ TEST(ExplicitScene, DocumentedExampleRunsAndItsReactionIsBetweenRelaxedAndInstan
   const std::string text = docJsonBlock(1);
   ASSERT_FALSE(text.empty()) << "docs/scene.md has no second json example";
   const Scene scene = parseScene(text, dir / "scene.json");
-  ASSERT_EQ(scene.solver.type, "explicit");
+  ASSERT_EQ(scene.solver.type, SolverKind::Explicit);
   const SolveJobReport rep = runSolveJob(scene, dir / "out", false);
   ASSERT_EQ(rep.solve.status, SolveStatus::Converged) << rep.solve.message;
   EXPECT_TRUE(fs::exists(dir / "out" / "result.vtu"));

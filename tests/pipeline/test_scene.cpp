@@ -131,7 +131,9 @@ TEST(Scene, BadInputNamesTheKey) {
   for (const char* name : {"auto", "direct", "iterative"}) {
     j = goodScene();
     j["solver"] = {{"type", "newton"}, {"linear_solver", name}};
-    EXPECT_EQ(parse(j).solver.linearSolver, name);
+    NewtonLinearSolver named = NewtonLinearSolver::Auto;
+    ASSERT_TRUE(parseNewtonLinearSolver(name, named));
+    EXPECT_EQ(parse(j).solver.linearSolver, named);
   }
   // keys of another solver type are named, not ignored
   j = goodScene();

@@ -5,6 +5,7 @@
 #include "fem/solve_report.h"
 #include "pipeline/scene.h"
 #include "pipeline/solve_job.h"
+#include "pipeline/solver_run.h"
 
 namespace brainshift::cli {
 
@@ -20,7 +21,8 @@ void addSolveCommand(CLI::App& app) {
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
   c->callback([a] {
     const Scene scene = readScene(a->scene);
-    if (!a->quiet) std::cerr << "solving " << a->scene << " (" << scene.solver.type << ", " << scene.solver.element << ")\n";
+    if (!a->quiet) std::cerr << "solving " << a->scene << " (" << toString(scene.solver.type) << ", " << elementName(scene.solver.element)
+                            << ")\n";
     const SolveJobReport r = runSolveJob(scene, a->out, !a->quiet);
     for (const auto& line : r.conditions) std::cout << "  " << line << "\n";
     std::cout << "mesh: " << r.nodes << " nodes, " << r.tets << " tets\n"

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <fstream>
 #include <future>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// `brainshift solve`: scene → mesh → FE model → static solve → result.vtu + solve.json.
+// `brainshift solve`: scene → mesh → FE model → solve (static, or explicit dynamics) → result.vtu + solve.json.
 #include <filesystem>
 #include <memory>
 #include <string>

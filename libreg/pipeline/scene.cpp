@@ -18,6 +18,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The number (integer) at `key`, or `fallback`; one below 0 fails with "must be ≥ 0" and
+// `meaning` (e.g. " (0: automatic)").
+double nonNegativeNumber(JsonObject& o, const std::string& key, double fallback, const std::string& meaning = "") {
+  const double x = o.number(key, fallback);
+  if (!(x >= 0)) o.fail(key, "must be ≥ 0" + meaning);
+  return x;
+}
+int nonNegativeInteger(JsonObject& o, const std::string& key, int fallback, const std::string& meaning = "") {
+  const int n = o.integer(key, fallback);
+  if (n < 0) o.fail(key, "must be ≥ 0" + meaning);
+  return n;
+}
+
 fs::path resolvePath(const fs::path& base, const std::string& p) {
   const fs::path path(p);
   return path.is_absolute() ? path : (base / path).lexically_normal();
@@ -320,39 +333,29 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     else o.fail("element", "unknown element '" + element + "' (averaged-pressure, linear, quadratic)");
     v.toleranceMm = o.number("tolerance_mm", v.toleranceMm);
     if (!(v.toleranceMm > 0)) o.fail("tolerance_mm", "must be > 0");
-    v.maxIterations = o.integer("max_iterations", v.maxIterations);
-    if (v.maxIterations < 0) o.fail("max_iterations", "must be ≥ 0");
-    v.loadSteps = o.integer("load_steps", v.loadSteps);
-    if (v.loadSteps < 0) o.fail("load_steps", "must be ≥ 0");
-    v.maxFactorGb = o.number("max_factor_gb", v.maxFactorGb);
-    if (!(v.maxFactorGb >= 0)) o.fail("max_factor_gb", "must be ≥ 0 (0: ¾ of the available memory)");
-    v.factorThreads = o.integer("factor_threads", v.factorThreads);
-    if (v.factorThreads < 0) o.fail("factor_threads", "must be ≥ 0 (0: automatic)");
+    v.maxIterations = nonNegativeInteger(o, "max_iterations", v.maxIterations);
+    v.loadSteps = nonNegativeInteger(o, "load_steps", v.loadSteps);
+    v.maxFactorGb = nonNegativeNumber(o, "max_factor_gb", v.maxFactorGb, " (0: ¾ of the available memory)");
+    v.factorThreads = nonNegativeInteger(o, "factor_threads", v.factorThreads, " (0: automatic)");
     const std::string linearSolver = o.string("linear_solver", "auto");
     if (!parseNewtonLinearSolver(linearSolver, v.linearSolver))
       o.fail("linear_solver", "unknown linear solver '" + linearSolver + "' (auto, direct, iterative)");
-    v.durationS = o.number("duration_s", v.durationS);
-    if (v.durationS < 0) o.fail("duration_s", "must be ≥ 0");
+    v.durationS = nonNegativeNumber(o, "duration_s", v.durationS);
     if (v.type == SolverKind::Explicit && !(v.durationS > 0)) o.fail("duration_s", "explicit dynamics needs a duration > 0");
-    v.dampingPerS = o.number("damping_per_s", v.dampingPerS);
-    if (v.dampingPerS < 0) o.fail("damping_per_s", "must be ≥ 0");
+    v.dampingPerS = nonNegativeNumber(o, "damping_per_s", v.dampingPerS);
     const std::string rampShape = o.string("ramp_shape", "smooth");
     if (rampShape == "smooth") v.rampShape = TimeHistory::Shape::SmoothRamp;
     else if (rampShape == "linear") v.rampShape = TimeHistory::Shape::LinearRamp;
     else if (rampShape == "step") v.rampShape = TimeHistory::Shape::Constant;
     else o.fail("ramp_shape", "unknown ramp '" + rampShape + "' (smooth, linear, step)");
-    v.rampS = o.number("ramp_s", v.rampS);
-    if (v.rampS < 0) o.fail("ramp_s", "must be ≥ 0");
-    v.rampRateMmS = o.number("ramp_rate_mm_s", v.rampRateMmS);
-    if (v.rampRateMmS < 0) o.fail("ramp_rate_mm_s", "must be ≥ 0");
+    v.rampS = nonNegativeNumber(o, "ramp_s", v.rampS);
+    v.rampRateMmS = nonNegativeNumber(o, "ramp_rate_mm_s", v.rampRateMmS);
     if (v.rampRateMmS > 0 && v.rampShape != TimeHistory::Shape::LinearRamp) o.fail("ramp_rate_mm_s", "needs \"ramp_shape\": \"linear\"");
     if (v.rampRateMmS > 0 && v.rampS > 0) o.fail("ramp_rate_mm_s", "give either ramp_s or ramp_rate_mm_s, not both");
     v.massScale = o.number("mass_scale", v.massScale);
     if (!(v.massScale > 0)) o.fail("mass_scale", "must be > 0");
-    v.historyIntervalS = o.number("history_interval_s", v.historyIntervalS);
-    if (v.historyIntervalS < 0) o.fail("history_interval_s", "must be ≥ 0");
-    v.threads = o.integer("threads", v.threads);
-    if (v.threads < 0) o.fail("threads", "must be ≥ 0");
+    v.historyIntervalS = nonNegativeNumber(o, "history_interval_s", v.historyIntervalS);
+    v.threads = nonNegativeInteger(o, "threads", v.threads);
     o.done();
   }
   if (top.has("outputs")) {

@@ -3,13 +3,13 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "warp/huge_pages.h"
 
 namespace brainshift {
@@ -35,7 +35,7 @@ double det3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vec
 DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
                                       const MeshWarpOptions& options, MeshWarpReport* report,
                                       std::vector<std::uint8_t>* coveredOut) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   if (u.cols() != mesh.X.cols())
     throw InputError("meshResamplingField: displacement has " + std::to_string(u.cols()) +
                      " nodes, mesh has " + std::to_string(mesh.X.cols()));
@@ -149,7 +149,7 @@ DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3X
     report->insideVoxels = inside;
     report->outsideVoxels = nVox - inside;
     report->invertedTets = inverted;
-    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report->seconds = secondsSince(t0);
   }
   if (coveredOut) *coveredOut = std::move(covered);
   return field;

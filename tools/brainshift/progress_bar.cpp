@@ -10,7 +10,7 @@ namespace brainshift::cli {
 ProgressBar::ProgressBar() : tty_(::isatty(2) != 0) {}
 
 void ProgressBar::update(const std::string& stage, double fraction) {
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = Clock::now();
   if (stage != stage_) {
     stage_ = stage;
     start_ = now;

@@ -1,7 +1,8 @@
 #pragma once
 // A one-line progress bar on stderr for the stages of `brainshift register`.
-#include <chrono>
 #include <string>
+
+#include "core/stopwatch.h"
 
 namespace brainshift::cli {
 
@@ -17,7 +18,7 @@ class ProgressBar {
   bool tty_;
   std::string stage_;
   int lastPercent_ = -1;
-  std::chrono::steady_clock::time_point start_;
+  Clock::time_point start_;
 };
 
 }  // namespace brainshift::cli

@@ -3,6 +3,7 @@
 #include <itkImageFileWriter.h>
 #include <itkMetaDataObject.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <vector>
@@ -31,6 +32,29 @@ void writeSegmentation(const LabelImage& labels, const std::vector<SegmentInfo>&
         }
       }
 
+  // Every label value present gets a segment: the named ones as given, the rest "label<N>".
+  std::vector<SegmentInfo> written;
+  std::vector<char> listed(box.size(), 0);
+  for (const auto& s : segments) {
+    if (s.value == 0 || box[s.value].hi[0] < 0 || listed[s.value]) continue;
+    listed[s.value] = 1;
+    written.push_back(s);
+  }
+  for (std::size_t v = 1; v < box.size(); ++v)
+    if (box[v].hi[0] >= 0 && !listed[v]) written.push_back({static_cast<Label>(v), "label" + std::to_string(v), {128, 128, 128}});
+  // Slicer's reader crops every segment of a shared layer to the first segment's Extent (its
+  // writer gives all of them the layer's common extent): write the union of the boxes, the
+  // extent of every non-zero voxel, for each segment, so that none loses voxels.
+  Box layer;
+  for (const auto& s : written)
+    for (int a = 0; a < 3; ++a) {
+      layer.lo[a] = std::min(layer.lo[a], box[s.value].lo[a]);
+      layer.hi[a] = std::max(layer.hi[a], box[s.value].hi[a]);
+    }
+  char extent[128];
+  std::snprintf(extent, sizeof extent, "%d %d %d %d %d %d", layer.lo[0], layer.hi[0], layer.lo[1], layer.hi[1],
+                layer.lo[2], layer.hi[2]);
+
   auto img = detail::toItk(labels);
   auto& dict = img->GetMetaDataDictionary();
   auto put = [&](const std::string& k, const std::string& v) {
@@ -40,15 +64,11 @@ void writeSegmentation(const LabelImage& labels, const std::vector<SegmentInfo>&
   put("Segmentation_ContainedRepresentationNames", "Binary labelmap|");
   put("Segmentation_ReferenceImageExtentOffset", "0 0 0");
   int n = 0;
-  for (const auto& s : segments) {
-    const Box& b = box[s.value];
-    if (b.hi[0] < 0 || s.value == 0) continue;
+  for (const auto& s : written) {
     const std::string p = "Segment" + std::to_string(n++) + "_";
-    char color[64], extent[128];
+    char color[64];
     std::snprintf(color, sizeof color, "%.6g %.6g %.6g", s.color[0] / 255.0, s.color[1] / 255.0,
                   s.color[2] / 255.0);
-    std::snprintf(extent, sizeof extent, "%d %d %d %d %d %d", b.lo[0], b.hi[0], b.lo[1], b.hi[1],
-                  b.lo[2], b.hi[2]);
     put(p + "ID", "Segment_" + std::to_string(s.value));
     put(p + "Name", s.name);
     put(p + "Color", color);

@@ -1,7 +1,7 @@
 #pragma once
 // The names of the files `brainshift register` (and, its warp subset, `brainshift warp`)
-// writes into the output directory: the stages name their files from here, and a failed
-// solve removes every one but solve.json left by an earlier run.
+// writes into the output directory: the stages name their files from here, and each job
+// replaces the files of its own list (OutputStaging's `owned`), keeping every other file.
 #include <array>
 
 namespace brainshift::output_names {
@@ -19,6 +19,14 @@ inline constexpr const char* reportBase = "report";
 /// The figures: axial and coronal T1 sections, coronal displacement section (in this order).
 inline constexpr std::array<const char*, 3> figures = {"figure_axial.png", "figure_coronal.png",
                                                        "figure_displacement.png"};
+
+/// The files `brainshift warp` writes (writeWarpOutputs).
+inline constexpr std::array<const char*, 5> warp = {warpedT1, warpedLabels, warpedSegmentation, fieldH5, fieldNrrd};
+/// The files writeReport may write under reportBase (`brainshift report`).
+inline constexpr std::array<const char*, 11> report = {
+    "report.json", "report.md", "report_structures.tsv", "report_structures.schema.tsv",
+    "report_timings.tsv", "report_timings.schema.tsv", "report_landmarks.tsv", "report_landmarks.schema.tsv",
+    "cog_preop.mrk.json", "cog_predicted.mrk.json", "cog_observed.mrk.json"};
 
 /// Every file a registration may write. The report's are the names writeReport gives them
 /// under reportBase (report_landmarks.* only with landmarks, cog_observed only with intraop

@@ -321,15 +321,9 @@ void writeJson(const nlohmann::json& j, const fs::path& path) {
   });
 }
 
-// After a failed solve only solve.json is written: nothing of an earlier run may remain
-// beside it looking valid.
-std::vector<fs::path> commitSolveJsonOnly(OutputStaging& staging) {
-  std::vector<std::string> stale;
-  for (const char* name : output_names::registration)
-    if (std::string(name) != output_names::solveJson) stale.push_back(name);
-  staging.removeStale(stale);
-  return staging.commit();
-}
+// After a failed solve only solve.json is written: the commit removes every other file of an
+// earlier run, so that nothing remains beside it looking valid.
+std::vector<fs::path> commitSolveJsonOnly(OutputStaging& staging) { return staging.commit(); }
 
 // --- warp --------------------------------------------------------------------------------
 
@@ -421,6 +415,8 @@ Material labelMaterial(const RegistrationOptions& o, Label l) {
 
 RegistrationOutcome runRegistration(const RegistrationInputs& in, const RegistrationOptions& opt, const fs::path& outDir) {
   checkOptions(in, opt);
+  // First, so that an unwritable or busy --out is refused before any work.
+  OutputStaging staging(outDir, {output_names::registration.begin(), output_names::registration.end()});
   RegistrationOutcome outcome;
   RegistrationReport& rep = outcome.report;
   StageLog log(opt, rep.timings);
@@ -448,7 +444,6 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   log.end();
   log.say(outcome.solve.message);
 
-  OutputStaging staging(outDir);
   writeJson(solveJson(outcome.solve, mech.loads, mech.conditions, mech.model->nodeCount(), mech.model->elementCount(), opt),
             staging.file(output_names::solveJson));
   if (!outcome.solve.converged()) {

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "image/image_io.h"
+#include "pipeline/output_names.h"
 #include "pipeline/output_staging.h"
 #include "report/landmark_error.h"
 #include "report/markups_io.h"
@@ -25,6 +26,7 @@ std::vector<fs::path> runReportJob(const ReportJobInputs& in, const std::map<Lab
                      (in.preopLandmarks.empty() ? in.intraopLandmarks : in.preopLandmarks).string() + ")");
   if (!in.preopLandmarks.empty() && in.field.empty())
     throw InputError(in.preopLandmarks.string() + ": landmarks need the displacement field (--field)");
+  OutputStaging staging(outDir, {output_names::report.begin(), output_names::report.end()});
   RegistrationReport rep;
   rep.caseName = "report of " + in.warpedLabels.filename().string();
   std::vector<StructureSpec> specs;
@@ -48,7 +50,6 @@ std::vector<fs::path> runReportJob(const ReportJobInputs& in, const std::map<Lab
                                      in.preopLandmarks.string(), in.intraopLandmarks.string());
     rep.notes.push_back("displacement statistics over the voxels of " + in.field.filename().string());
   }
-  OutputStaging staging(outDir);
   const ReportFiles rf = writeReport(rep, staging.directory(), "report");
   for (const auto& f : rf.files) staging.adopt(f.filename().string());
   return staging.commit();

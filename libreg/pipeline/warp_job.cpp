@@ -75,9 +75,9 @@ std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir
   LabelImage labels;
   if (!in.labels.empty()) labels = readLabelImage(in.labels);
   const ImageGeometry grid = in.grid.empty() ? image.geometry : readScalarImage(in.grid).geometry;
+  OutputStaging staging(outDir, {output_names::warp.begin(), output_names::warp.end()});  // before the warp
   const WarpResult w = warpStage(mesh, u, grid, image, in.labels.empty() ? nullptr : &labels, in.interpolation);
   std::set<Label> present(labels.data.begin(), labels.data.end());
-  OutputStaging staging(outDir);
   writeWarpOutputs(w, segmentInfos({present.begin(), present.end()}, {{1, "parenchyma"}, {2, "ventricles"},
                                                                       {3, "tumour"}, {4, "brainstem"}}),
                    staging);

@@ -5,3 +5,5 @@ brainshift_test(test_pipeline_slow LABELS slow SOURCES test_craniotomy_solvers.c
 brainshift_test(test_register_job LABELS physics SOURCES test_register_job.cpp LIBS reg_pipeline reg_phantom_io)
 # Accuracy against the default synthetic case's truth (generating the case takes minutes).
 brainshift_test(test_register_synthetic LABELS slow SOURCES test_register_synthetic.cpp LIBS reg_pipeline reg_intraop reg_phantom_io)
+# Output sets as one unit: its own process, as its fault-injection test forks and kills.
+brainshift_test(test_output_staging LABELS stability SOURCES test_output_staging.cpp LIBS reg_pipeline)

@@ -16,12 +16,16 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "image/gzip_check.h"
 #include "image/itk_bridge.h"
 
 namespace brainshift {
@@ -76,6 +80,68 @@ bool isNifti(const std::filesystem::path& path) {
   return ends(".nii") || ends(".nii.gz");
 }
 
+// Where a single-file NIfTI-1/2 image keeps its voxels, from its header (zlib reads plain
+// and gzipped files alike). `ok` is false for headers ITK reports itself.
+struct NiftiLayout {
+  bool ok = false;
+  bool swap = false;       // header and voxels in the other byte order
+  int datatype = 0;        // NIfTI datatype code
+  int bytes = 0;           // per voxel
+  long long count = 0;     // voxels
+  long long offset = 0;    // vox_offset: where the voxels start
+};
+
+NiftiLayout niftiLayout(gzFile f) {
+  NiftiLayout L;
+  unsigned char h[540];
+  if (gzread(f, h, 4) != 4) return L;
+  std::int32_t size;
+  std::memcpy(&size, h, 4);
+  L.swap = size != 348 && size != 540;
+  if (L.swap) size = static_cast<std::int32_t>(__builtin_bswap32(static_cast<std::uint32_t>(size)));
+  if (size != 348 && size != 540) return L;
+  if (gzread(f, h + 4, static_cast<unsigned>(size - 4)) != size - 4) return L;
+  auto get = [&](int at, auto v) {  // field of the header's type, byte order fixed
+    std::memcpy(&v, h + at, sizeof v);
+    if (L.swap) std::reverse(reinterpret_cast<unsigned char*>(&v), reinterpret_cast<unsigned char*>(&v) + sizeof v);
+    return v;
+  };
+  const bool v1 = size == 348;
+  L.datatype = get(v1 ? 70 : 12, std::int16_t{});
+  L.bytes = get(v1 ? 72 : 14, std::int16_t{}) / 8;  // bitpix
+  const long long rank = v1 ? get(40, std::int16_t{}) : get(16, std::int64_t{});
+  L.count = 1;
+  for (long long a = 1; a <= std::min(rank, 7LL); ++a) {
+    const long long n = v1 ? get(static_cast<int>(40 + 2 * a), std::int16_t{}) : get(static_cast<int>(16 + 8 * a), std::int64_t{});
+    if (n <= 0 || L.count > (1LL << 50) / n) return L;  // empty or absurd: ITK refuses it
+    L.count *= n;
+  }
+  L.offset = v1 ? static_cast<long long>(get(108, float{})) : get(168, std::int64_t{});
+  L.ok = L.bytes > 0 && L.offset >= size;
+  return L;
+}
+
+// Refuses a single-file NIfTI whose voxel data is shorter than its header promises
+// (vox_offset + voxels × bytes per voxel): ITK reads a cut file as half an image without
+// an error. A gzipped file's stream is inflated whole first, which also checks its CRC-32
+// and length trailer. Trailing bytes after the voxels are tolerated, as NIfTI readers do.
+void checkNiftiSize(const std::filesystem::path& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return;  // ITK reports unreadable files
+  const NiftiLayout L = niftiLayout(f);
+  const bool gzipped = gzdirect(f) == 0;
+  gzclose(f);
+  if (!L.ok) return;
+  const std::uint64_t voxels = static_cast<std::uint64_t>(L.count) * static_cast<std::uint64_t>(L.bytes);
+  const std::uint64_t need = static_cast<std::uint64_t>(L.offset) + voxels;
+  const std::uint64_t have = gzipped ? verifiedGzipSize(path) : std::filesystem::file_size(path);
+  if (have < need)
+    throw InputError(path.string() + ": truncated image: the header promises " + std::to_string(voxels) +
+                     " bytes of voxel data at offset " + std::to_string(L.offset) + " (" + std::to_string(need) +
+                     " bytes in all), the file " + (gzipped ? "inflates to " : "has ") + std::to_string(have) +
+                     " bytes");
+}
+
 // True when a single-file NIfTI-1/2 image of float32/float64 voxels holds a NaN or Inf. The
 // NIfTI reader under ITK silently sets non-finite floats to 0, so they must be found in the
 // raw voxel data (zlib reads plain and gzipped files alike).
@@ -86,34 +152,17 @@ bool niftiHasNonFinite(const std::filesystem::path& path) {
     gzFile f;
     ~Closer() { gzclose(f); }
   } closer{f};
-  unsigned char h[540];
-  if (gzread(f, h, 4) != 4) return false;
-  std::int32_t size;
-  std::memcpy(&size, h, 4);
-  const bool swap = size != 348 && size != 540;
-  if (swap) size = static_cast<std::int32_t>(__builtin_bswap32(static_cast<std::uint32_t>(size)));
-  if (size != 348 && size != 540) return false;
-  if (gzread(f, h + 4, static_cast<unsigned>(size - 4)) != size - 4) return false;
-  auto get = [&](int at, auto v) {  // field of the header's type, byte order fixed
-    std::memcpy(&v, h + at, sizeof v);
-    if (swap) std::reverse(reinterpret_cast<unsigned char*>(&v), reinterpret_cast<unsigned char*>(&v) + sizeof v);
-    return v;
-  };
-  const bool v1 = size == 348;
-  const int datatype = get(v1 ? 70 : 12, std::int16_t{});
-  if (datatype != 16 && datatype != 64) return false;  // only float32 / float64 can hold NaN
-  const int bytes = datatype == 16 ? 4 : 8;
-  const long long rank = v1 ? get(40, std::int16_t{}) : get(16, std::int64_t{});
-  long long count = 1;
-  for (long long a = 1; a <= std::min(rank, 7LL); ++a)
-    count *= v1 ? get(static_cast<int>(40 + 2 * a), std::int16_t{}) : get(static_cast<int>(16 + 8 * a), std::int64_t{});
-  const long long offset = v1 ? static_cast<long long>(get(108, float{})) : get(168, std::int64_t{});
-  if (count <= 0 || offset < size || gzseek(f, static_cast<z_off_t>(offset), SEEK_SET) < 0) return false;
+  const NiftiLayout L = niftiLayout(f);
+  if (!L.ok || (L.datatype != 16 && L.datatype != 64)) return false;  // only float32 / float64 can hold NaN
+  const int bytes = L.datatype == 16 ? 4 : 8;
+  const bool swap = L.swap;
+  long long count = L.count;
+  if (gzseek(f, static_cast<z_off_t>(L.offset), SEEK_SET) < 0) return false;
   std::vector<unsigned char> buf(1 << 20);
   while (count > 0) {
     const long long n = std::min<long long>(count, static_cast<long long>(buf.size()) / bytes);
     const int got = gzread(f, buf.data(), static_cast<unsigned>(n * bytes));
-    if (got <= 0) return false;  // short file: ITK reports it
+    if (got <= 0) return false;  // short file: checkNiftiSize reports it
     for (int k = 0; k + bytes <= got; k += bytes) {
       unsigned char* p = buf.data() + k;
       if (swap) std::reverse(p, p + bytes);
@@ -130,6 +179,97 @@ bool niftiHasNonFinite(const std::filesystem::path& path) {
     count -= got / bytes;
   }
   return false;
+}
+
+// Bytes per element of a NRRD "type:" name; 0 for "block" and unknown names.
+int nrrdTypeBytes(const std::string& t) {
+  static const std::map<std::string, int> bytes = {
+      {"signed char", 1}, {"int8", 1}, {"int8_t", 1}, {"uchar", 1}, {"unsigned char", 1}, {"uint8", 1},
+      {"uint8_t", 1}, {"short", 2}, {"short int", 2}, {"signed short", 2}, {"signed short int", 2},
+      {"int16", 2}, {"int16_t", 2}, {"ushort", 2}, {"unsigned short", 2}, {"unsigned short int", 2},
+      {"uint16", 2}, {"uint16_t", 2}, {"int", 4}, {"signed int", 4}, {"int32", 4}, {"int32_t", 4},
+      {"uint", 4}, {"unsigned int", 4}, {"uint32", 4}, {"uint32_t", 4}, {"longlong", 8}, {"long long", 8},
+      {"long long int", 8}, {"signed long long", 8}, {"signed long long int", 8}, {"int64", 8}, {"int64_t", 8},
+      {"ulonglong", 8}, {"unsigned long long", 8}, {"unsigned long long int", 8}, {"uint64", 8},
+      {"uint64_t", 8}, {"float", 4}, {"double", 8}};
+  const auto it = bytes.find(t);
+  return it == bytes.end() ? 0 : it->second;
+}
+
+// Refuses a NRRD with "encoding: gzip" whose compressed data is damaged or does not hold
+// exactly the elements its header promises (sizes × type size + byte skip): ITK's NRRD
+// reader accepts a stream with flipped bytes or a failing CRC. The data, attached after the
+// header or in one detached "data file:", is inflated whole (CRC-32 and length trailer
+// checked). Layouts this check does not model (file lists, line skip) are left to ITK.
+void checkNrrdGzip(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("NRRD", 0) != 0) return;  // ITK reports it
+  std::map<std::string, std::string> field;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) break;
+    if (line[0] == '#') continue;
+    const auto colon = line.find(": ");
+    if (colon == std::string::npos) continue;  // key:=value pairs
+    std::string key = line.substr(0, colon);
+    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
+    field[key] = line.substr(colon + 2);
+  }
+  const std::string enc = field["encoding"];
+  if (enc != "gzip" && enc != "gz") return;
+  const int elem = nrrdTypeBytes(field["type"]);
+  if (elem == 0) return;
+  std::istringstream sizes(field["sizes"]);
+  std::uint64_t count = 1;
+  long long n = 0;
+  int axes = 0;
+  while (sizes >> n) {
+    if (n <= 0 || count > (1ULL << 50) / static_cast<std::uint64_t>(n)) return;  // ITK refuses it
+    count *= static_cast<std::uint64_t>(n);
+    ++axes;
+  }
+  if (axes == 0) return;
+  long long byteSkip = 0, lineSkip = 0;
+  try {
+    if (field.count("byte skip")) byteSkip = std::stoll(field["byte skip"]);
+    if (field.count("line skip")) lineSkip = std::stoll(field["line skip"]);
+  } catch (const std::exception&) {
+    return;  // ITK reports a malformed field
+  }
+  if (byteSkip < 0 || lineSkip != 0) return;
+  std::filesystem::path data = path;
+  std::uint64_t offset = 0;
+  const std::string detached = field.count("data file") ? field["data file"] : field["datafile"];
+  if (detached.empty()) {
+    if (!in) return;  // header only, no data
+    offset = static_cast<std::uint64_t>(in.tellg());
+  } else {
+    if (detached.find(' ') != std::string::npos || detached.find('%') != std::string::npos) return;  // lists
+    data = std::filesystem::path(detached).is_absolute() ? std::filesystem::path(detached)
+                                                         : path.parent_path() / detached;
+    if (!std::filesystem::is_regular_file(data)) return;  // ITK reports it
+  }
+  const std::uint64_t need = count * static_cast<std::uint64_t>(elem) + static_cast<std::uint64_t>(byteSkip);
+  const std::uint64_t have = verifiedGzipSize(data, offset);
+  if (have != need)
+    throw InputError(data.string() + ": the gzip data inflates to " + std::to_string(have) + " bytes, the header " +
+                     (data == path ? std::string() : "(" + path.string() + ") ") + "promises " +
+                     std::to_string(need) + " (" + std::to_string(count) + " elements of " + std::to_string(elem) +
+                     " bytes" + (byteSkip ? " after a " + std::to_string(byteSkip) + "-byte skip" : "") + ")");
+}
+
+bool isNrrd(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".nrrd" || ext == ".nhdr";
+}
+
+// The voxel data is all there and intact, as far as the format lets us tell before ITK
+// reads it (ITK reads short or damaged compressed data without an error).
+void checkPayload(const std::filesystem::path& path) {
+  if (isNifti(path)) checkNiftiSize(path);
+  if (isNrrd(path)) checkNrrdGzip(path);
 }
 
 template <class T>
@@ -204,6 +344,7 @@ void writeAs(const Image<T>& img, const std::filesystem::path& path) {
 
 ScalarImage readScalarImage(const std::filesystem::path& path) {
   const auto io = inspect(path);
+  checkPayload(path);
   if (isNifti(path) && niftiHasNonFinite(path))
     throw InputError(path.string() + ": image contains NaN or Inf values");
   ScalarImage img = io->GetComponentType() == IOComponent::FLOAT ? readNative<float>(*io, path) : readAs<float>(path);
@@ -214,6 +355,7 @@ ScalarImage readScalarImage(const std::filesystem::path& path) {
 
 LabelImage readLabelImage(const std::filesystem::path& path) {
   const auto io = inspect(path);
+  checkPayload(path);
   const auto ct = io->GetComponentType();
   if (ct == IOComponent::FLOAT || ct == IOComponent::DOUBLE)
     throw InputError(path.string() + ": wrong pixel type for a labelmap (" +

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "core/error.h"
 #include "image/image_io.h"
@@ -101,6 +104,106 @@ TEST(ImageInput, CorruptFilesAreInputErrors) {
   std::ofstream(truncated) << "NRRD0004\ntype: float\ndimension: 3\nsizes: 10 10 10\n"
                               "encoding: raw\nendian: little\n\n0123";
   EXPECT_THROW(readScalarImage(truncated), InputError);
+}
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void spit(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// The InputError `read` throws, which must name the file and contain `what`.
+template <class Read>
+void expectInputError(Read read, const fs::path& file, const std::string& what) {
+  try {
+    read();
+    FAIL() << "expected an InputError for " << file;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+// Labels that do not compress: a compressed file much larger than zlib's read buffers, so
+// that ITK's header read does not reach (and check) the end of the gzip stream.
+LabelImage noise() {
+  ImageGeometry g;
+  g.size = {64, 64, 32};
+  LabelImage img{g, {}};
+  img.data.resize(g.voxelCount());
+  std::uint32_t x = 12345;
+  for (Label& v : img.data) v = static_cast<Label>((x = x * 1664525u + 1013904223u) >> 16);
+  return img;
+}
+
+}  // namespace
+
+TEST(ImageInput, NiftiCutMidDataIsRefusedWithExpectedAndFoundSizes) {
+  const ImageGeometry g = obliqueGeometry();  // 140 voxels
+  const fs::path lab = scratch("labels.nii"), t1 = scratch("t1.nii");
+  writeLabelImage(ramp<Label>(g), lab);
+  writeScalarImage(ramp<float>(g), t1);
+  const auto full = fs::file_size(lab);
+  fs::resize_file(lab, full - 100);
+  fs::resize_file(t1, fs::file_size(t1) - 1);
+  expectInputError([&] { readLabelImage(lab); }, lab, "the file has " + std::to_string(full - 100) + " bytes");
+  expectInputError([&] { readScalarImage(t1); }, t1, "truncated");
+}
+
+TEST(ImageInput, TruncatedOrCorruptNiftiGzIsRefused) {
+  const LabelImage labels = noise();
+  const fs::path good = scratch("labels.nii.gz");
+  writeLabelImage(labels, good);
+  const std::string bytes = slurp(good);
+  ASSERT_GT(bytes.size(), 200000u);
+  const fs::path cut = scratch("cut.nii.gz"), crc = scratch("crc.nii.gz"), flipped = scratch("flipped.nii.gz");
+  spit(cut, bytes.substr(0, bytes.size() / 2));
+  std::string b = bytes;
+  b[b.size() - 8] ^= 0x5a;  // first byte of the CRC-32 trailer
+  spit(crc, b);
+  b = bytes;
+  b[b.size() / 2] ^= 0xff;  // inside the deflate data
+  spit(flipped, b);
+  expectInputError([&] { readLabelImage(cut); }, cut, "truncated");
+  expectInputError([&] { readLabelImage(crc); }, crc, "corrupt gzip data");
+  expectInputError([&] { readLabelImage(flipped); }, flipped, "gzip");
+  expectInputError([&] { readScalarImage(crc); }, crc, "corrupt gzip data");
+  EXPECT_EQ(readLabelImage(good).data, labels.data);
+}
+
+TEST(ImageInput, GzipNrrdWithFlippedOrMissingBytesIsRefused) {
+  const LabelImage labels = noise();
+  const fs::path good = scratch("labels.nrrd");
+  writeLabelImage(labels, good);
+  const std::string bytes = slurp(good);
+  ASSERT_NE(bytes.find("encoding: gzip"), std::string::npos);
+  const std::size_t data = bytes.find("\n\n") + 2;
+  ASSERT_LT(data + 20, bytes.size());
+  const fs::path flipped = scratch("flipped.nrrd"), crc = scratch("crc.nrrd"), cut = scratch("cut.nrrd");
+  std::string b = bytes;
+  b[data + (bytes.size() - data) / 2] ^= 0xff;
+  spit(flipped, b);
+  b = bytes;
+  b[b.size() - 6] ^= 0x01;  // inside the CRC-32 trailer
+  spit(crc, b);
+  spit(cut, bytes.substr(0, data + (bytes.size() - data) / 2));
+  expectInputError([&] { readLabelImage(flipped); }, flipped, "gzip");
+  expectInputError([&] { readLabelImage(crc); }, crc, "corrupt gzip data");
+  expectInputError([&] { readScalarImage(cut); }, cut, "truncated");
+  // Intact data that holds fewer elements than the header's sizes promise.
+  const fs::path lying = scratch("lying.nrrd");
+  std::string h = bytes;
+  const auto at = h.find("sizes: 64 64 32");
+  ASSERT_NE(at, std::string::npos);
+  h.replace(at, 15, "sizes: 64 64 33");
+  spit(lying, h);
+  expectInputError([&] { readLabelImage(lying); }, lying, "promises 270336");
+  EXPECT_EQ(readLabelImage(good).data, labels.data);
 }
 
 TEST(ImageInput, FloatLabelmapIsRefusedWithThePixelType) {

@@ -12,9 +12,14 @@
 #include <vtkStringArray.h>
 #include <vtkTriangleFilter.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtksys/SystemTools.hxx>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <string>
@@ -31,6 +36,67 @@ bool legacyHeaderSaysRas(const std::filesystem::path& path) {
   std::getline(in, line);
   std::getline(in, line);
   return line.find("SPACE=RAS") != std::string::npos;
+}
+
+// Refuses an STL file that is cut short, which vtkSTLReader reads as part of a surface
+// without an error. Binary (as vtkSTLReader decides it, from the first bytes): the file
+// size must be 80 + 4 + 50 × the triangle count in its header. ASCII: the last solid must
+// be closed by "endsolid".
+void checkStlComplete(const std::filesystem::path& path) {
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  if (vtksys::SystemTools::DetectFileType(path.c_str()) == vtksys::SystemTools::FileTypeText) {
+    std::ifstream in(path, std::ios::binary);
+    const std::uintmax_t tail = std::min<std::uintmax_t>(size, 4096);
+    in.seekg(static_cast<std::streamoff>(size - tail));
+    std::string end(tail, '\0');
+    in.read(end.data(), static_cast<std::streamsize>(tail));
+    std::transform(end.begin(), end.end(), end.begin(), [](unsigned char c) { return std::tolower(c); });
+    const auto last = end.find_last_not_of(" \t\r\n");
+    const auto line = last == std::string::npos ? std::string::npos : end.find_last_of('\n', last);
+    const std::string lastLine = last == std::string::npos ? "" : end.substr(line == std::string::npos ? 0 : line + 1);
+    if (lastLine.find_first_not_of(" \t") == std::string::npos ||
+        lastLine.compare(lastLine.find_first_not_of(" \t"), 8, "endsolid") != 0)
+      throw InputError(path.string() + ": ASCII STL is truncated: its last solid has no 'endsolid'");
+    return;
+  }
+  unsigned char head[84];
+  std::ifstream in(path, std::ios::binary);
+  if (size < 84 || !in.read(reinterpret_cast<char*>(head), 84))
+    throw InputError(path.string() + ": binary STL is truncated: " + std::to_string(size) +
+                     " bytes, shorter than its 84-byte header");
+  std::uint32_t n;
+  std::memcpy(&n, head + 80, 4);  // little-endian, as the format and vtkSTLReader have it
+  const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(n);
+  if (size != expected)
+    throw InputError(path.string() + ": binary STL size mismatch: its header says " + std::to_string(n) +
+                     " triangles (" + std::to_string(expected) + " bytes), the file has " + std::to_string(size) +
+                     " bytes");
+}
+
+// Refuses polygons that reference a point outside [0, points) and points with a NaN or
+// infinite coordinate: VTK's readers pass both through, and the filters after them would
+// index out of bounds or spread NaN into the registration.
+void checkPolyData(vtkPolyData& pd, const std::filesystem::path& path) {
+  const vtkIdType np = pd.GetNumberOfPoints();
+  for (vtkIdType i = 0; i < np; ++i) {
+    double p[3];
+    pd.GetPoint(i, p);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw InputError(path.string() + ": point " + std::to_string(i) + " has a non-finite coordinate");
+  }
+  for (vtkCellArray* cells : {pd.GetPolys(), pd.GetStrips()}) {
+    if (!cells) continue;
+    const char* what = cells == pd.GetPolys() ? "polygon " : "triangle strip ";
+    vtkIdType npts;
+    const vtkIdType* ids;
+    vtkIdType c = 0;
+    for (cells->InitTraversal(); cells->GetNextCell(npts, ids); ++c)
+      for (vtkIdType k = 0; k < npts; ++k)
+        if (ids[k] < 0 || ids[k] >= np)
+          throw InputError(path.string() + ": " + what + std::to_string(c) + " references point " +
+                           std::to_string(ids[k]) + ", outside 0.." + std::to_string(np - 1) + " (" +
+                           std::to_string(np) + " points)");
+  }
 }
 
 }  // namespace
@@ -57,6 +123,7 @@ TriangleSurface readSurface(const std::filesystem::path& path, SurfaceSpace spac
     pd = r->GetOutput();
     ras = legacyHeaderSaysRas(path);
   } else if (ext == ".stl") {
+    checkStlComplete(path);
     vtkNew<vtkSTLReader> r;
     r->SetFileName(path.c_str());
     r->Update();
@@ -66,6 +133,7 @@ TriangleSurface readSurface(const std::filesystem::path& path, SurfaceSpace spac
   }
   if (space != SurfaceSpace::FromFile) ras = space == SurfaceSpace::RAS;
   if (!pd || pd->GetNumberOfPolys() == 0) throw InputError("surface has no polygons: " + path.string());
+  checkPolyData(*pd, path);
   vtkNew<vtkTriangleFilter> tri;
   tri->SetInputData(pd);
   vtkNew<vtkCleanPolyData> clean;  // merge duplicate points (STL stores each triangle alone)

@@ -103,4 +103,16 @@ Eigen::Vector3d meanNormal(const TriangleSurface& s) {
   return n.normalized();
 }
 
+double normalCoherence(const TriangleSurface& s) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  double area2 = 0;  // twice the total area, as n is twice the area-weighted normal sum
+  for (Eigen::Index f = 0; f < s.F.cols(); ++f) {
+    const Eigen::Vector3d c =
+        (s.V.col(s.F(1, f)) - s.V.col(s.F(0, f))).cross(s.V.col(s.F(2, f)) - s.V.col(s.F(0, f)));
+    n += c;
+    area2 += c.norm();
+  }
+  return area2 > 0 ? n.norm() / area2 : 0.0;
+}
+
 }  // namespace brainshift

@@ -28,4 +28,9 @@ std::vector<SurfaceProjection> projectAlongDirection(const Eigen::Matrix3Xd& poi
 /// Area-weighted mean unit normal of the surface (orientation of its triangles).
 Eigen::Vector3d meanNormal(const TriangleSurface& surface);
 
+/// |Σ a_f n_f| / Σ a_f over the triangles (unit normals n_f, areas a_f): 1 for a surface whose
+/// triangles all face one way, near 0 when their orientations cancel (a surface together with
+/// its reversed copy), which leaves meanNormal without a meaningful direction. 0 for no area.
+double normalCoherence(const TriangleSurface& surface);
+
 }  // namespace brainshift

@@ -104,7 +104,19 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
     Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(nodes.size()));
     for (std::size_t k = 0; k < nodes.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = mesh.X.col(nodes[k]);
     const bool alongNormal = opt.projection == SurfaceProjectionMode::MeanNormal;
-    const Eigen::Vector3d nBar = meanNormal(s);
+    if (alongNormal) {
+      // Below this, facets facing opposite ways cancel and n̄ is numerical noise: every node
+      // would move along an arbitrary direction.
+      constexpr double kMinNormalCoherence = 0.1;
+      const double coherence = normalCoherence(s);
+      if (!(coherence >= kMinNormalCoherence))
+        throw InputError(ev.surface.string() + ": its facets' orientations cancel (|area-weighted mean unit normal| = " +
+                         mm(coherence) + ", below " + mm(kMinNormalCoherence) +
+                         "): inconsistent or reversed facets, or no area; the mean normal to project along is "
+                         "undefined");
+    }
+    // Closest-point projection does not use n̄.
+    const Eigen::Vector3d nBar = alongNormal ? meanNormal(s) : Eigen::Vector3d::UnitZ();
     const std::vector<SurfaceProjection> proj =
         alongNormal ? projectAlongDirection(P, s, nBar) : projectOntoSurface(P, s);
     // Outward normals of the exterior nodes (area-weighted facet normals).

@@ -44,8 +44,11 @@ std::uint64_t verifiedGzipSize(const std::filesystem::path& path, std::uint64_t 
     if (rc == Z_STREAM_END) {
       inMember = false;
     } else if (rc != Z_OK && rc != Z_BUF_ERROR) {
-      throw InputError(path.string() + ": corrupt gzip data after " + std::to_string(total) +
-                       " inflated bytes (" + (z.msg ? z.msg : "zlib error " + std::to_string(rc)) + ")");
+      std::string why = z.msg ? z.msg : "zlib error " + std::to_string(rc);
+      if (why == "incorrect data check") why += ": CRC-32 mismatch";
+      if (why == "incorrect length check") why += ": length trailer mismatch";
+      throw InputError(path.string() + ": corrupt gzip data after " + std::to_string(total) + " inflated bytes (" +
+                       why + ")");
     }
   }
   if (inMember)

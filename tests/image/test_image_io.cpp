@@ -206,6 +206,22 @@ TEST(ImageInput, GzipNrrdWithFlippedOrMissingBytesIsRefused) {
   EXPECT_EQ(readLabelImage(good).data, labels.data);
 }
 
+TEST(ImageInput, DetachedGzipNrrdDataWithFlippedBytesIsRefusedNamingTheDataFile) {
+  const LabelImage labels = noise();
+  const fs::path header = scratch("labels.nhdr");
+  writeLabelImage(labels, header);
+  EXPECT_EQ(readLabelImage(header).data, labels.data);
+  const std::string h = slurp(header);
+  const auto at = h.find("data file: ");
+  ASSERT_NE(at, std::string::npos) << h;
+  const fs::path data = header.parent_path() / h.substr(at + 11, h.find('\n', at) - at - 11);
+  std::string b = slurp(data);
+  ASSERT_GT(b.size(), 1000u);
+  b[b.size() / 2] ^= 0xff;
+  spit(data, b);
+  expectInputError([&] { readLabelImage(header); }, data, "gzip");
+}
+
 TEST(ImageInput, FloatLabelmapIsRefusedWithThePixelType) {
   const fs::path p = scratch("float_labels.nrrd");
   writeScalarImage(ramp<float>(obliqueGeometry()), p);

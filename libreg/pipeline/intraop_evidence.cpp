@@ -115,7 +115,11 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
                          "): inconsistent or reversed facets, or no area; the mean normal to project along is "
                          "undefined");
     }
-    // Closest-point projection does not use n̄.
+    // Closest-point projection does not use n̄, but needs triangles with area.
+    double area2 = 0;
+    for (Eigen::Index f = 0; f < s.F.cols(); ++f)
+      area2 += (s.V.col(s.F(1, f)) - s.V.col(s.F(0, f))).cross(s.V.col(s.F(2, f)) - s.V.col(s.F(0, f))).norm();
+    if (!(area2 > 0)) throw InputError(ev.surface.string() + ": surface has no area");
     const Eigen::Vector3d nBar = alongNormal ? meanNormal(s) : Eigen::Vector3d::UnitZ();
     const std::vector<SurfaceProjection> proj =
         alongNormal ? projectAlongDirection(P, s, nBar) : projectOntoSurface(P, s);

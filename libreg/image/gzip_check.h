@@ -1,7 +1,7 @@
 #pragma once
-// Integrity of gzip-compressed image data, checked before ITK reads it: ITK's NIfTI and
-// NRRD readers hand back whatever a damaged stream inflates to (half an image, flipped
-// bytes) without an error.
+// Integrity of compressed image data, checked before ITK reads it: ITK's NIfTI, NRRD and
+// MetaImage readers hand back whatever a damaged stream inflates to (half an image,
+// flipped bytes) without an error.
 #include <cstdint>
 #include <filesystem>
 
@@ -12,5 +12,9 @@ namespace brainshift {
 /// verified; the data is streamed through a small buffer, never held whole.
 /// Throws InputError naming the file when the stream is corrupt or cut short.
 std::uint64_t verifiedGzipSize(const std::filesystem::path& path, std::uint64_t offset = 0);
+
+/// The same for one zlib stream (RFC 1950, as MetaImage's CompressedData holds): its
+/// Adler-32 trailer is verified; bytes after the stream's end are not read.
+std::uint64_t verifiedZlibSize(const std::filesystem::path& path, std::uint64_t offset = 0);
 
 }  // namespace brainshift

@@ -259,6 +259,79 @@ void checkNrrdGzip(const std::filesystem::path& path) {
                      " bytes" + (byteSkip ? " after a " + std::to_string(byteSkip) + "-byte skip" : "") + ")");
 }
 
+// Bytes per element of a MetaImage "ElementType"; 0 for unknown names.
+int metaTypeBytes(const std::string& t) {
+  static const std::map<std::string, int> bytes = {
+      {"MET_CHAR", 1},  {"MET_UCHAR", 1}, {"MET_SHORT", 2},     {"MET_USHORT", 2},     {"MET_INT", 4},
+      {"MET_UINT", 4},  {"MET_LONG", 4},  {"MET_ULONG", 4},     {"MET_LONG_LONG", 8},  {"MET_ULONG_LONG", 8},
+      {"MET_FLOAT", 4}, {"MET_DOUBLE", 8}};
+  const auto it = bytes.find(t);
+  return it == bytes.end() ? 0 : it->second;
+}
+
+// Refuses a MetaImage (.mha/.mhd) with "CompressedData = True" whose zlib data is damaged
+// or does not inflate to DimSize × channels × element size: ITK's MetaImage reader prints
+// "Uncompress failed" and returns the image anyway. The data, after the header (LOCAL) or
+// in one detached file, is inflated whole (Adler-32 checked). Lists and file patterns are
+// left to ITK.
+void checkMetaImageZlib(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::map<std::string, std::string> field;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) return;  // not a MetaImage header: ITK reports it
+    auto trim = [](std::string t) {
+      const auto a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
+      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+    };
+    const std::string key = trim(line.substr(0, eq));
+    field[key] = trim(line.substr(eq + 1));
+    if (key == "ElementDataFile") break;  // the header's last field
+  }
+  if (!field.count("ElementDataFile")) return;
+  std::string compressed = field["CompressedData"];
+  std::transform(compressed.begin(), compressed.end(), compressed.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (compressed != "true") return;
+  const int elem = metaTypeBytes(field["ElementType"]);
+  if (elem == 0) return;
+  std::uint64_t count = 1;
+  long long n = 0;
+  int axes = 0;
+  std::istringstream dims(field["DimSize"] + " " + (field.count("ElementNumberOfChannels") ? field["ElementNumberOfChannels"] : "1"));
+  while (dims >> n) {
+    if (n <= 0 || count > (1ULL << 50) / static_cast<std::uint64_t>(n)) return;  // ITK refuses it
+    count *= static_cast<std::uint64_t>(n);
+    ++axes;
+  }
+  if (axes < 2) return;
+  const std::string file = field["ElementDataFile"];
+  std::filesystem::path data = path;
+  std::uint64_t offset = 0;
+  if (file == "LOCAL") {
+    if (!in) return;
+    offset = static_cast<std::uint64_t>(in.tellg());
+  } else {
+    if (file.find(' ') != std::string::npos || file.find('%') != std::string::npos || file.rfind("LIST", 0) == 0) return;
+    data = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : path.parent_path() / file;
+    if (!std::filesystem::is_regular_file(data)) return;  // ITK reports it
+    if (field.count("HeaderSize") && field["HeaderSize"] != "0") return;
+  }
+  const std::uint64_t need = count * static_cast<std::uint64_t>(elem);
+  const std::uint64_t have = verifiedZlibSize(data, offset);
+  if (have != need)
+    throw InputError(data.string() + ": the compressed data inflates to " + std::to_string(have) + " bytes, the header " +
+                     (data == path ? std::string() : "(" + path.string() + ") ") + "promises " + std::to_string(need) +
+                     " (" + std::to_string(count) + " elements of " + std::to_string(elem) + " bytes)");
+}
+
+bool isMetaImage(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".mha" || ext == ".mhd";
+}
+
 bool isNrrd(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -270,6 +343,7 @@ bool isNrrd(const std::filesystem::path& path) {
 void checkPayload(const std::filesystem::path& path) {
   if (isNifti(path)) checkNiftiSize(path);
   if (isNrrd(path)) checkNrrdGzip(path);
+  if (isMetaImage(path)) checkMetaImageZlib(path);
 }
 
 template <class T>

@@ -206,6 +206,28 @@ TEST(ImageInput, GzipNrrdWithFlippedOrMissingBytesIsRefused) {
   EXPECT_EQ(readLabelImage(good).data, labels.data);
 }
 
+TEST(ImageInput, CompressedMetaImageWithFlippedOrMissingBytesIsRefused) {
+  const LabelImage labels = noise();
+  const fs::path good = scratch("labels.mha");
+  writeLabelImage(labels, good);
+  EXPECT_EQ(readLabelImage(good).data, labels.data);
+  const std::string bytes = slurp(good);
+  ASSERT_NE(bytes.find("CompressedData = True"), std::string::npos);
+  const std::size_t data = bytes.find('\n', bytes.find("ElementDataFile = LOCAL")) + 1;
+  ASSERT_LT(data + 1000, bytes.size());
+  const fs::path flipped = scratch("flipped.mha"), adler = scratch("adler.mha"), cut = scratch("cut.mha");
+  std::string b = bytes;
+  b[data + (bytes.size() - data) / 2] ^= 0xff;
+  spit(flipped, b);
+  b = bytes;
+  b[b.size() - 2] ^= 0x01;  // inside the Adler-32 trailer
+  spit(adler, b);
+  spit(cut, bytes.substr(0, data + (bytes.size() - data) / 2));
+  expectInputError([&] { readLabelImage(flipped); }, flipped, "zlib");
+  expectInputError([&] { readLabelImage(adler); }, adler, "Adler-32 mismatch");
+  expectInputError([&] { readScalarImage(cut); }, cut, "truncated");
+}
+
 TEST(ImageInput, DetachedGzipNrrdDataWithFlippedBytesIsRefusedNamingTheDataFile) {
   const LabelImage labels = noise();
   const fs::path header = scratch("labels.nhdr");

@@ -41,7 +41,8 @@ struct NewtonOptions {
   /// with OutOfMemory. 0 = ¾ of MemAvailable (capped by the cgroup limit).
   double maxFactorBytes = 0;
   /// OpenMP / BLAS threads of the Cholesky factorisation; 0 (automatic) = one thread when
-  /// CHOLMOD predicts under 1e12 flops per factorisation, all threads above.
+  /// CHOLMOD predicts under 1e12 flops per factorisation, all threads above; above kMaxThreads
+  /// (core/thread_count.h): InputError.
   int factorThreads = 0;
   NewtonLinearSolver linearSolver = NewtonLinearSolver::Auto;  ///< see NewtonLinearSolver
   double cgTolerance = 1e-10;   ///< Iterative: relative residual |r − K δu| / |r| at which CG stops (the tightest, with adaptiveCgTolerance)

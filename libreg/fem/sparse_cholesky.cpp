@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/thread_count.h"
+
 #ifdef BRAINSHIFT_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
 #endif
@@ -49,7 +51,9 @@ struct SparseCholesky::Impl {
 #endif
 };
 
-SparseCholesky::SparseCholesky(int threads) : impl_(std::make_unique<Impl>()) { impl_->threads = threads; }
+SparseCholesky::SparseCholesky(int threads) : impl_(std::make_unique<Impl>()) {
+  impl_->threads = threads > 0 ? checkedThreadCount(threads, "NewtonOptions::factorThreads") : threads;
+}
 SparseCholesky::~SparseCholesky() = default;
 
 double SparseCholesky::analyze(const Eigen::SparseMatrix<double>& K) {

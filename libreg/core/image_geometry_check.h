@@ -1,0 +1,17 @@
+#pragma once
+// Checks that an image's geometry describes a usable voxel grid before anything builds on it.
+#include <string>
+
+#include "core/image_grid.h"
+
+namespace brainshift {
+
+/// Largest entry of |DᵀD − I| accepted for a direction matrix D (orthonormal columns).
+constexpr double kDirectionOrthonormalTolerance = 1e-6;
+
+/// Throws InputError naming `source` (a file, or e.g. "labelmap") unless the spacing is
+/// finite and > 0 along every axis, the origin finite, and the direction matrix finite and
+/// orthonormal to kDirectionOrthonormalTolerance.
+void requireUsableGeometry(const ImageGeometry& geometry, const std::string& source);
+
+}  // namespace brainshift

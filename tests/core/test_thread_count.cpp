@@ -1,0 +1,25 @@
+// checkedThreadCount: 0..kMaxThreads pass unchanged; anything else is an InputError naming
+// the option.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/thread_count.h"
+
+using namespace brainshift;
+
+TEST(ThreadCount, PassesCountsUpToTheMaximum) {
+  for (int n : {0, 1, 2, 3, 64, kMaxThreads}) EXPECT_EQ(checkedThreadCount(n, "threads"), n);
+}
+
+TEST(ThreadCount, RefusesNegativeAndHugeCountsNamingTheOption) {
+  for (int n : {-1, kMaxThreads + 1, 100000}) {
+    try {
+      checkedThreadCount(n, "scene.json: solver.threads");
+      ADD_FAILURE() << n << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("scene.json: solver.threads: thread count " + std::to_string(n)),
+                std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(std::to_string(kMaxThreads)), std::string::npos) << e.what();
+    }
+  }
+}

@@ -71,6 +71,19 @@ void checkOptions(const FeModel& model, const ExplicitDynamicsOptions& o) {
   for (int n : o.history.trackedNodes)
     if (n < 0 || n >= N) bad("tracked node " + std::to_string(n) + " is out of range");
 }
+// Throws InputError when endTime / dt (the first stable step) exceeds the step budget: such
+// a run would step for hours and then stop with MaxIterations anyway.
+void refuseOverBudget(const ExplicitDynamicsOptions& o, double dt) {
+  const double predicted = o.endTime / dt;
+  if (!(predicted > static_cast<double>(o.maxSteps))) return;
+  std::ostringstream m;
+  m.precision(3);
+  m << "explicit dynamics: the duration (endTime; scene solver.duration_s) of " << o.endTime
+    << " s needs about " << predicted << " steps of the stable step " << dt << " s, more than the step budget of "
+    << o.maxSteps << " (maxSteps; scene solver.max_iterations): shorten the duration or raise the mass scaling";
+  throw InputError(m.str());
+}
+
 }  // namespace
 
 double TimeHistory::value(double t) const {
@@ -138,6 +151,7 @@ ExplicitDynamicsResult solveExplicitDynamics(const FeModel& model, const Boundar
   const Eigen::Matrix3Xd v0 = vHalf;
   double dt = opt.timeStep > 0 ? opt.timeStep : opt.safetyFactor * stableStep(bounded, u, opt.massScale, beta);
   if (!(dt > 0)) throw InputError("explicit dynamics: could not estimate a stable time step (zero stiffness?)");
+  refuseOverBudget(opt, dt);
   res.initialTimeStep = res.minTimeStep = dt;
 
   ViscoelasticState visco = makeViscoelasticState(model);

@@ -52,7 +52,8 @@ struct ExplicitDynamicsOptions {
   double massScale = 1.0;         ///< density multiplier (mass scaling for quasi-static rates: Δt grows as √massScale)
   int recheckInterval = 100;      ///< steps between stable-step re-checks at the current deformation
   double explodeFactor = 10.0;    ///< Diverged when max|u| exceeds this × the model's extent
-  long long maxSteps = 100000000; ///< step budget (MaxIterations when exhausted)
+  long long maxSteps = 100000000; ///< step budget (MaxIterations when exhausted); InputError up front when
+                                  ///< endTime / the first stable step exceeds it
   TimeHistory displacementHistory;  ///< of the prescribed displacements (fixed nodes stay at zero)
   TimeHistory loadHistory;          ///< of the forces and gravity
   std::vector<int> reactionNodes;   ///< nodes summed in ExplicitSample::reaction; empty = the prescribed nodes with a

@@ -5,6 +5,7 @@ add_library(reg_mesh STATIC
   rigid_surface_aabb.cpp
   surface_projection.cpp
   surface_smoothing.cpp
+  tet_count_estimate.cpp
   harmonic_fill.cpp
   label_surface.cpp
   surface_io.cpp

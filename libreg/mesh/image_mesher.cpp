@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <iostream>
@@ -25,7 +26,9 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/image_geometry_check.h"
 #include "core/stopwatch.h"
+#include "mesh/tet_count_estimate.h"
 
 namespace brainshift {
 namespace {
@@ -93,6 +96,22 @@ CroppedImage toCgalImage(const LabelImage& img, const std::set<Label>& keepSet, 
   return {CGAL::Image_3(im), g.spacing.cwiseProduct(Eigen::Vector3d(lo[0], lo[1], lo[2]))};
 }
 
+// Throws InputError naming the size that contributes most when the predicted tet count
+// exceeds opt.maxPredictedTets.
+void refuseHugeMeshes(const LabelImage& labels, const std::set<Label>& keep, const ImageMeshOptions& opt) {
+  const TetCountEstimate e = estimateTetCount(labels, keep, opt);
+  if (!(e.tets > opt.maxPredictedTets)) return;
+  std::string culprit;
+  if (e.largestPartIsBall) culprit = opt.names.refine + " (a refinement ball's size_mm)";
+  else if (opt.labelSizeMm.count(e.largestPartLabel)) culprit = opt.names.labelSize + " (label " + std::to_string(e.largestPartLabel) + ")";
+  else culprit = opt.names.size;
+  std::ostringstream m;
+  m.precision(3);
+  m << culprit << ": cell size " << e.largestPartSizeMm << " mm predicts about " << e.tets
+    << " tets, above the limit of " << opt.maxPredictedTets << ": use a larger size";
+  throw InputError(m.str());
+}
+
 }  // namespace
 
 TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
@@ -102,6 +121,7 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   const auto& g = labels.geometry;
   if (labels.data.empty() || labels.data.size() != g.voxelCount())
     throw InputError("labelmap is empty or its size does not match its geometry");
+  requireUsableGeometry(g, "labelmap");  // CGAL's image wrapper crashes on a zero spacing
   std::vector<std::uint8_t> seen(std::size_t{1} << 16, 0);  // Label is 16-bit: flat, not a set insert per voxel
   for (Label v : labels.data) seen[v] = 1;
   std::set<Label> present;
@@ -113,20 +133,23 @@ TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& opt,
   } else {
     for (Label l : opt.labels) {
       if (!present.count(l))
-        throw InputError("--labels: label " + std::to_string(l) + " is not present in the labelmap");
+        throw InputError(opt.names.labels + ": label " + std::to_string(l) + " is not present in the labelmap");
       keep.insert(l);
     }
   }
   if (keep.empty()) throw InputError("labelmap has no non-zero label to mesh");
   for (const auto& [l, s] : opt.labelSizeMm) {
     if (!keep.count(l))
-      throw InputError("--label-size: label " + std::to_string(l) + " is not among the meshed labels");
-    if (!(s > 0)) throw InputError("--label-size: size for label " + std::to_string(l) + " must be > 0");
+      throw InputError(opt.names.labelSize + ": label " + std::to_string(l) + " is not among the meshed labels");
+    if (!(s > 0) || !std::isfinite(s))
+      throw InputError(opt.names.labelSize + ": size for label " + std::to_string(l) + " must be > 0");
   }
-  if (!(opt.sizeMm > 0)) throw InputError("--size-mm must be > 0");
+  if (!(opt.sizeMm > 0) || !std::isfinite(opt.sizeMm)) throw InputError(opt.names.size + " must be > 0");
   for (const auto& b : opt.refine)
-    if (!(b.radiusMm > 0) || !(b.sizeMm > 0) || !b.centreMm.allFinite())
-      throw InputError("refine: a refinement ball needs a finite centre, radius_mm > 0 and size_mm > 0");
+    if (!(b.radiusMm > 0) || !(b.sizeMm > 0) || !b.centreMm.allFinite() || !std::isfinite(b.radiusMm) ||
+        !std::isfinite(b.sizeMm))
+      throw InputError(opt.names.refine + ": a refinement ball needs a finite centre, radius_mm > 0 and size_mm > 0");
+  refuseHugeMeshes(labels, keep, opt);
   // Surface accuracy scales with the element size: a fixed small distance on a coarse mesh
   // forces tiny surface facets under big cells, and the sliver optimiser then stalls.
   double smallest = opt.sizeMm;

@@ -1,6 +1,7 @@
 #pragma once
 // Labelled image → labelled tetrahedral mesh (CGAL Mesh_3, one subdomain per label).
 #include <map>
+#include <string>
 #include <vector>
 
 #include "core/image_grid.h"
@@ -33,6 +34,16 @@ struct ImageMeshOptions {
   /// degrees. A target, not a guarantee: where it is out of reach perturbation runs until
   /// it gives up, and the mesh's smallest angle (MeshQuality::minDihedralDeg) stays below it.
   double sliverBoundDeg = 7.0;
+  /// Refuse (InputError) when estimateTetCount (tet_count_estimate.h) predicts more tets than
+  /// this, before CGAL runs (for hours, out of memory). A whole brain at 1 mm predicts about 1e7.
+  double maxPredictedTets = 2e7;
+  /// How error messages name the options (the caller's flag or scene key).
+  struct Names {
+    std::string size = "--size-mm";         ///< sizeMm
+    std::string labelSize = "--label-size"; ///< labelSizeMm
+    std::string labels = "--labels";        ///< labels
+    std::string refine = "refine";          ///< refine
+  } names;
 };
 
 /// Wall time of the meshing phases, seconds.
@@ -45,7 +56,8 @@ struct ImageMeshTimings {
 
 /// Meshes the labelled image. Tet labels are the image labels; node positions are LPS mm
 /// (image origin, spacing and direction applied); tets positively oriented; facets filled.
-/// Throws InputError if a requested label is absent or nothing is left to mesh.
+/// Throws InputError if a requested label is absent, nothing is left to mesh, or the
+/// geometry is unusable (requireUsableGeometry: zero spacing, non-orthonormal direction).
 TetMesh meshLabelImage(const LabelImage& labels, const ImageMeshOptions& options,
                        ImageMeshTimings* timings = nullptr);
 

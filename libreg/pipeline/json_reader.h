@@ -9,6 +9,11 @@
 
 namespace brainshift {
 
+/// Parses `text` read from `source` (named in messages). Throws InputError naming the key
+/// path on invalid JSON, a key given twice in one object (nlohmann would keep the last
+/// silently), or a number beyond a double's range (e.g. 1e400).
+nlohmann::json parseJsonFile(const std::string& text, const std::string& source);
+
 /// A JSON object being read. Call the getters for every key you accept, then done(),
 /// which rejects any key that was not asked for.
 class JsonObject {
@@ -39,6 +44,7 @@ class JsonObject {
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
  private:
+  int toInt(const nlohmann::json& v, const std::string& key) const;
   const nlohmann::json& require(const std::string& key);
   const nlohmann::json& json_;
   std::string where_;

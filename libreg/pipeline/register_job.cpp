@@ -12,8 +12,10 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/image_geometry_check.h"
 #include "core/node_selection.h"
 #include "core/stopwatch.h"
+#include "core/thread_count.h"
 #include "fem/boundary_conditions.h"
 #include "fem/contact.h"
 #include "fem/fe_model.h"
@@ -88,6 +90,11 @@ void checkOptions(const RegistrationInputs& in, const RegistrationOptions& opt) 
     throw InputError("--solver newton (scene model.solver) needs --skull-surface smoothed (scene model.skull_surface: "
                      "\"smoothed\") or --no-contact (scene model.skull_contact: false): Newton does not converge with the "
                      "skull contact on the faceted preop brain outline");
+  checkedThreadCount(opt.threads, "RegistrationOptions::threads");
+  if (!(opt.meshSizeMm > 0) || !std::isfinite(opt.meshSizeMm))
+    throw InputError("--mesh-size-mm (scene model.mesh_size_mm): must be finite and > 0");
+  if (!(opt.toleranceMm > 0) || !std::isfinite(opt.toleranceMm))
+    throw InputError("--tolerance-mm (scene model.tolerance_mm): must be finite and > 0");
   if (!(opt.skullSpacingMm > 0)) throw InputError("--skull-spacing-mm (scene model.skull_spacing_mm): must be > 0");
   for (const auto& [l, k] : opt.relativeStiffness)
     if (!(k > 0) || !std::isfinite(k))
@@ -130,6 +137,7 @@ LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& o
   // The intraop image gives the output grid and the figures' background (read once, here).
   pending.intraopT1 = async([&in] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
   LabelImage labels = labelsRead.get();
+  requireUsableGeometry(labels.geometry, in.preopLabels.string());
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
   const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
   for (Label l : opt.voidLabels)
@@ -180,6 +188,8 @@ ImageMeshOptions meshOptions(const IntraopEvidence& ev, const RegistrationOption
   mo.labels = opt.meshLabels;
   mo.labelSizeMm = opt.labelSizeMm;
   mo.refine = opt.refine;
+  mo.names = {"--mesh-size-mm (scene model.mesh_size_mm)", "--label-size (scene model.label_size_mm)",
+              "scene model.labels", "--refine-evidence-mm (scene model.refine_evidence_mm, model.refine)"};
   if (opt.evidenceRefineMm > 0)
     if (const auto ball = evidenceBall(ev, 15.0, opt.evidenceRefineMm)) mo.refine.push_back(*ball);
   return mo;
@@ -302,6 +312,7 @@ SolverChoice registrationSolverChoice(const RegistrationOptions& opt) {
   c.verbose = opt.verbose;
   if (c.kind == SolverKind::DynamicRelaxation) {
     c.toleranceMm = opt.toleranceMm;
+    c.toleranceName = "--tolerance-mm (scene model.tolerance_mm)";
     if (opt.progress) c.progress = [&opt](double f) { opt.progress("solve", f); };
   }
   return c;

@@ -16,12 +16,7 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
   if (!f) throw InputError(path.string() + ": cannot open the registration scene");
   std::stringstream ss;
   ss << f.rdbuf();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = parseJsonFile(ss.str(), path.string());
   const fs::path base = path.parent_path();
   RegistrationScene s;
   JsonObject top(j, path.string());

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/thread_count.h"
 #include "fem/newton_solver.h"
 #include "materials/parameter_check.h"
 #include "pipeline/json_reader.h"
@@ -256,12 +257,7 @@ std::vector<RefinementBall> parseRefinement(JsonObject& o, const std::string& ke
 
 
 Scene parseScene(const std::string& text, const fs::path& source) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source.string() + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = parseJsonFile(text, source.string());
   const std::string file = source.string();
   const fs::path base = source.has_parent_path() ? fs::absolute(source).parent_path() : fs::current_path();
   JsonObject top(j, file);
@@ -279,9 +275,13 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     m.sizeMm = mesh.number("size_mm", m.sizeMm);
     if (!(m.sizeMm > 0)) mesh.fail("size_mm", "must be > 0");
     if (mesh.has("labels"))
-      for (int l : mesh.integers("labels")) m.labels.push_back(static_cast<Label>(l));
+      for (int l : mesh.integers("labels")) {
+        if (l <= 0 || l > 65535) mesh.fail("labels", "label values are 1..65535");
+        m.labels.push_back(static_cast<Label>(l));
+      }
     m.labelSizeMm = parseLabelSizes(mesh, "label_size_mm");
     m.refine = parseRefinement(mesh, "refine");
+    m.names = {mesh.path("size_mm"), mesh.path("label_size_mm"), mesh.path("labels"), mesh.path("refine")};
   }
   mesh.done();
 
@@ -337,6 +337,7 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     v.loadSteps = nonNegativeInteger(o, "load_steps", v.loadSteps);
     v.maxFactorGb = nonNegativeNumber(o, "max_factor_gb", v.maxFactorGb, " (0: ¾ of the available memory)");
     v.factorThreads = nonNegativeInteger(o, "factor_threads", v.factorThreads, " (0: automatic)");
+    checkedThreadCount(v.factorThreads, o.path("factor_threads"));
     const std::string linearSolver = o.string("linear_solver", "auto");
     if (!parseNewtonLinearSolver(linearSolver, v.linearSolver))
       o.fail("linear_solver", "unknown linear solver '" + linearSolver + "' (auto, direct, iterative)");
@@ -356,6 +357,7 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     if (!(v.massScale > 0)) o.fail("mass_scale", "must be > 0");
     v.historyIntervalS = nonNegativeNumber(o, "history_interval_s", v.historyIntervalS);
     v.threads = nonNegativeInteger(o, "threads", v.threads);
+    checkedThreadCount(v.threads, o.path("threads"));
     o.done();
   }
   if (top.has("outputs")) {

@@ -6,6 +6,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/image_geometry_check.h"
 #include "core/stopwatch.h"
 #include "core/units.h"
 #include "fem/boundary_conditions.h"
@@ -91,6 +92,13 @@ ExplicitDynamicsOptions explicitOptions(const Scene& scene, const BoundaryCondit
   return o;
 }
 
+// The scene's labelmap, its geometry checked naming the file, meshed with the scene's sizes.
+TetMesh meshSceneLabelmap(const SceneMesh& m) {
+  const LabelImage labels = readLabelImage(m.labelmap);
+  requireUsableGeometry(labels.geometry, m.labelmap.string());
+  return meshLabelImage(labels, m.meshing);
+}
+
 }  // namespace
 
 SolverChoice sceneSolverChoice(const Scene& scene, const BoundaryConditions& bc, bool verbose) {
@@ -102,6 +110,7 @@ SolverChoice sceneSolverChoice(const Scene& scene, const BoundaryConditions& bc,
   switch (v.type) {
     case SolverKind::DynamicRelaxation:
       c.toleranceMm = v.toleranceMm;
+      c.toleranceName = scene.source.string() + ": solver.tolerance_mm";
       break;
     case SolverKind::Newton:
       if (v.loadSteps > 0) c.loadSteps = v.loadSteps;
@@ -158,8 +167,7 @@ BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeMode
 SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outDir, bool verbose) {
   SolveJobReport rep;
   auto t = Clock::now();
-  TetMesh mesh = scene.mesh.file.empty() ? meshLabelImage(readLabelImage(scene.mesh.labelmap), scene.mesh.meshing)
-                                         : readMeshVtu(scene.mesh.file);
+  TetMesh mesh = scene.mesh.file.empty() ? meshSceneLabelmap(scene.mesh) : readMeshVtu(scene.mesh.file);
   rep.stages.push_back({"mesh", secondsSince(t)});
   rep.nodes = mesh.nodeCount();
   rep.tets = mesh.tetCount();

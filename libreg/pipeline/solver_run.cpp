@@ -1,5 +1,8 @@
 #include "pipeline/solver_run.h"
 
+#include <sstream>
+
+#include "core/error.h"
 #include "fem/dynamic_relaxation.h"
 
 namespace brainshift {
@@ -23,10 +26,29 @@ const char* elementName(TetFormulation f) {
   return "?";
 }
 
+namespace {
+
+// Throws InputError naming c.toleranceName when the tolerance is below the floor of the model.
+void refuseUnreachableTolerance(const SolverChoice& c, const FeModel& model) {
+  if (!c.toleranceMm) return;
+  const Eigen::Matrix3Xd& X = model.referencePositions();
+  const double extent = (X.rowwise().maxCoeff() - X.rowwise().minCoeff()).norm();
+  const double floor = kMinRelativeTolerance * extent;
+  if (*c.toleranceMm >= floor) return;
+  std::ostringstream m;
+  m.precision(3);
+  m << c.toleranceName << ": " << *c.toleranceMm << " mm is below the smallest reachable tolerance, "
+    << kMinRelativeTolerance << " × the model's extent of " << extent << " mm = " << floor << " mm";
+  throw InputError(m.str());
+}
+
+}  // namespace
+
 SolveReport runSolver(const SolverChoice& c, const FeModel& model, const BoundaryConditions& bc,
                       const ContactConstraint& contact, Eigen::Matrix3Xd& u, std::vector<ExplicitSample>* history) {
   switch (c.kind) {
     case SolverKind::DynamicRelaxation: {
+      refuseUnreachableTolerance(c, model);
       DynamicRelaxationOptions o;
       if (c.toleranceMm) o.tolerance = *c.toleranceMm;
       if (c.maxIterations) o.maxIterations = *c.maxIterations;

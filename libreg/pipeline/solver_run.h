@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fem/boundary_conditions.h"
@@ -14,6 +15,11 @@
 #include "fem/solve_report.h"
 
 namespace brainshift {
+
+/// Smallest dynamic-relaxation tolerance accepted, relative to the model's extent (the
+/// diagonal of its bounding box): a bound below double round-off of the positions is never
+/// reached, and the run would only exhaust its step budget.
+constexpr double kMinRelativeTolerance = 1e-9;
 
 /// Which solver a job runs.
 enum class SolverKind {
@@ -35,7 +41,10 @@ const char* elementName(TetFormulation formulation);
 /// every option not listed here is always the solver's default.
 struct SolverChoice {
   SolverKind kind = SolverKind::DynamicRelaxation;  ///< which solver
-  std::optional<double> toleranceMm;      ///< dynamic relaxation: bound on the displacement error, mm
+  /// Dynamic relaxation: bound on the displacement error, mm; at least kMinRelativeTolerance
+  /// × the model's extent (runSolver throws InputError naming toleranceName below it).
+  std::optional<double> toleranceMm;
+  std::string toleranceName = "tolerance";  ///< how messages name toleranceMm (the caller's key or flag)
   /// Dynamic relaxation: step budget; Newton: iterations per load step; explicit: step budget.
   std::optional<int> maxIterations;
   std::optional<int> loadSteps;           ///< Newton: initial load steps

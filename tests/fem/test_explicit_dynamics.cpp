@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "fem/explicit_dynamics.h"
 #include "fem/newton_solver.h"
 #include "uniaxial_block.h"
@@ -117,6 +118,30 @@ TEST(ExplicitDynamics, StepAboveCriticalIsDivergedWithAFiniteState) {
   r = solveExplicitDynamics(model, s.bc, u, oneDofOptions(s, 1e-3 * s.h, 0.9 * 2 / w, 50));
   EXPECT_EQ(r.report.status, SolveStatus::Converged) << r.report.message;
   EXPECT_LT(u.cwiseAbs().maxCoeff(), 1e-3 * s.h / std::sqrt(1 - 0.81) * 1.01);  // |u| ≤ A/√(1 − (ωΔt/2)²)
+}
+
+// A duration needing more steps of the first stable step than the budget is refused before
+// stepping (1e308 s used to step for ever), naming the duration and the budget.
+TEST(ExplicitDynamics, DurationBeyondTheStepBudgetIsRefusedUpFront) {
+  const OneDof s;
+  const FeModel model = s.model();
+  const double w = s.omega();
+  Eigen::Matrix3Xd u;
+  ExplicitDynamicsOptions o = oneDofOptions(s, 1e-3 * s.h, 1.0 / w, 1);  // 2π ≈ 6.3 steps
+  o.endTime = 1e308;
+  try {
+    solveExplicitDynamics(model, s.bc, u, o);
+    ADD_FAILURE() << "endTime 1e308 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("duration (endTime; scene solver.duration_s) of 1e+308 s"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("step budget of 100000000"), std::string::npos) << e.what();
+  }
+  o = oneDofOptions(s, 1e-3 * s.h, 1.0 / w, 1);
+  o.maxSteps = 5;
+  EXPECT_THROW(solveExplicitDynamics(model, s.bc, u, o), InputError);
+  o.maxSteps = 7;
+  EXPECT_EQ(solveExplicitDynamics(model, s.bc, u, o).report.status, SolveStatus::Converged);
 }
 
 namespace {

@@ -130,3 +130,56 @@ TEST(ImageMesher, RefinementBallMeshesFinerInsideOnly) {
   o.refine.back().radiusMm = 0;
   EXPECT_THROW(meshLabelImage(img, o), InputError);
 }
+
+// A zero spacing used to crash inside CGAL's image wrapper: refused first, naming the labelmap.
+TEST(ImageMesher, UnusableGeometryIsRefusedBeforeMeshing) {
+  LabelImage img = balls(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  img.geometry.spacing.setZero();
+  try {
+    meshLabelImage(img, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("labelmap: voxel spacing (0, 0, 0)"), std::string::npos) << e.what();
+  }
+  img.geometry.spacing.setOnes();
+  img.geometry.direction(0, 1) = 0.2;
+  try {
+    meshLabelImage(img, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("labelmap: direction matrix is not orthonormal"), std::string::npos) << e.what();
+  }
+}
+
+// Sizes that predict more tets than maxPredictedTets are refused before CGAL runs, naming the
+// option through ImageMeshOptions::names: the global size, a label's size, a refinement ball.
+TEST(ImageMesher, SizesPredictingTooManyTetsAreRefusedNamingTheOption) {
+  const LabelImage img = balls(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  auto refusal = [&](const ImageMeshOptions& o) -> std::string {
+    try {
+      meshLabelImage(img, o);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  ImageMeshOptions o;
+  o.sizeMm = 0.01;  // 7238 mm³ of balls: about 6e7 predicted tets
+  std::string m = refusal(o);
+  EXPECT_NE(m.find("--size-mm: cell size 0.01 mm predicts about"), std::string::npos) << m;
+  EXPECT_NE(m.find("above the limit of 2e+07"), std::string::npos) << m;
+  o.names.size = "scene.json: mesh.size_mm";
+  EXPECT_NE(refusal(o).find("scene.json: mesh.size_mm: cell size"), std::string::npos);
+  o.sizeMm = 3;
+  o.labelSizeMm = {{2, 0.001}};
+  o.names.labelSize = "scene.json: mesh.label_size_mm";
+  m = refusal(o);
+  EXPECT_NE(m.find("scene.json: mesh.label_size_mm (label 2): cell size 0.001 mm"), std::string::npos) << m;
+  o.labelSizeMm.clear();
+  o.refine.push_back({Eigen::Vector3d::Zero(), 5.0, 0.005});
+  m = refusal(o);
+  EXPECT_NE(m.find("refine (a refinement ball's size_mm): cell size 0.005 mm"), std::string::npos) << m;
+  o.maxPredictedTets = 1e12;  // the limit is an option: raised, the same request is only checked
+  o.refine.back().sizeMm = -1;
+  EXPECT_NE(refusal(o).find("refine: a refinement ball needs"), std::string::npos);
+}

@@ -251,3 +251,36 @@ TEST(Scene, DocumentedExampleParses) {
   EXPECT_EQ(s.boundaryConditions.size(), 3u);
   EXPECT_EQ(s.mesh.meshing.labelSizeMm.at(2), 3.0);
 }
+
+// Values that crashed or wrapped (a huge thread count, integers beyond int, a repeated key,
+// 1e400) are InputErrors naming the key.
+TEST(Scene, HugeThreadsWrappedIntegersAndRepeatedKeysNameTheKey) {
+  auto j = goodScene();
+  j["solver"]["threads"] = 100000;
+  expectError(j, "scene.json: solver.threads: thread count 100000 is outside 0..256");
+  j = goodScene();
+  j["solver"] = {{"type", "newton"}, {"factor_threads", 1000}};
+  expectError(j, "solver.factor_threads: thread count 1000 is outside 0..256");
+  j = goodScene();
+  j["solver"]["max_iterations"] = 4294967297;  // wrapped to 1 before
+  expectError(j, "solver.max_iterations: integer 4294967297 is out of range");
+  j = goodScene();
+  j["materials"][0]["labels"] = {4294967297};
+  expectError(j, "materials[0].labels: integer 4294967297 is out of range");
+  std::string text = goodScene().dump();
+  text.insert(text.rfind('}'), R"(, "solver": {"type": "newton"})");
+  try {
+    parseScene(text, kDir / "scene.json");
+    ADD_FAILURE() << "a repeated key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.json: solver: key given twice"), std::string::npos) << e.what();
+  }
+  text = goodScene().dump();
+  text.replace(text.find("0.01"), 4, "1e400");
+  try {
+    parseScene(text, kDir / "scene.json");
+    ADD_FAILURE() << "1e400 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.json: solver.tolerance_mm: "), std::string::npos) << e.what();
+  }
+}

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/image_geometry_check.h"
 #include "image/image_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
@@ -41,6 +42,7 @@ void run(const MeshArgs& a) {
   const bool fromImage = !a.labels.empty();
   if (fromImage) {
     labels = readLabelImage(a.labels);
+    requireUsableGeometry(labels.geometry, a.labels);
     ImageMeshOptions o = a.image;
     o.labels.assign(a.meshLabels.begin(), a.meshLabels.end());
     o.labelSizeMm = parseLabelSizes(a.labelSizes);

@@ -79,7 +79,8 @@ void refuseOverBudget(const ExplicitDynamicsOptions& o, double dt) {
   std::ostringstream m;
   m.precision(3);
   m << "explicit dynamics: the duration (endTime; scene solver.duration_s) of " << o.endTime
-    << " s needs about " << predicted << " steps of the stable step " << dt << " s, more than the step budget of "
+    << " s needs " << (std::isfinite(predicted) ? "about " : "more than ") << std::min(predicted, 1e308)
+    << " steps of the stable step " << dt << " s, more than the step budget of "
     << o.maxSteps << " (maxSteps; scene solver.max_iterations): shorten the duration or raise the mass scaling";
   throw InputError(m.str());
 }

@@ -121,7 +121,7 @@ TEST(ExplicitDynamics, StepAboveCriticalIsDivergedWithAFiniteState) {
 }
 
 // A duration needing more steps of the first stable step than the budget is refused before
-// stepping (1e308 s used to step for ever), naming the duration and the budget.
+// stepping (1e308 s would step until the budget runs out), naming the duration and the budget.
 TEST(ExplicitDynamics, DurationBeyondTheStepBudgetIsRefusedUpFront) {
   const OneDof s;
   const FeModel model = s.model();

@@ -131,7 +131,7 @@ TEST(ImageMesher, RefinementBallMeshesFinerInsideOnly) {
   EXPECT_THROW(meshLabelImage(img, o), InputError);
 }
 
-// A zero spacing used to crash inside CGAL's image wrapper: refused first, naming the labelmap.
+// CGAL's image wrapper crashes on a zero spacing: it is refused first, naming the labelmap.
 TEST(ImageMesher, UnusableGeometryIsRefusedBeforeMeshing) {
   LabelImage img = balls(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
   img.geometry.spacing.setZero();

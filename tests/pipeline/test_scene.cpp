@@ -252,7 +252,7 @@ TEST(Scene, DocumentedExampleParses) {
   EXPECT_EQ(s.mesh.meshing.labelSizeMm.at(2), 3.0);
 }
 
-// Values that crashed or wrapped (a huge thread count, integers beyond int, a repeated key,
+// Values that would crash or wrap (a huge thread count, integers beyond int, a repeated key,
 // 1e400) are InputErrors naming the key.
 TEST(Scene, HugeThreadsWrappedIntegersAndRepeatedKeysNameTheKey) {
   auto j = goodScene();
@@ -262,7 +262,7 @@ TEST(Scene, HugeThreadsWrappedIntegersAndRepeatedKeysNameTheKey) {
   j["solver"] = {{"type", "newton"}, {"factor_threads", 1000}};
   expectError(j, "solver.factor_threads: thread count 1000 is outside 0..256");
   j = goodScene();
-  j["solver"]["max_iterations"] = 4294967297;  // wrapped to 1 before
+  j["solver"]["max_iterations"] = 4294967297;  // 1 once cast to int
   expectError(j, "solver.max_iterations: integer 4294967297 is out of range");
   j = goodScene();
   j["materials"][0]["labels"] = {4294967297};

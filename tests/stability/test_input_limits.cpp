@@ -1,4 +1,4 @@
-// Inputs that used to crash or run without bound, through the jobs and the CLI: a zero
+// Inputs that would crash or run without bound if passed on, through the jobs and the CLI: a zero
 // labelmap spacing, a huge thread count, mesh sizes predicting too many tets, an explicit
 // duration beyond the step budget, an unreachable DR tolerance, a NaN mesh size, repeated
 // scene keys. Each is refused up front (exit 3) naming the file, key or option; the output
@@ -86,7 +86,7 @@ void expectExit3(const CliRun& r, const std::vector<std::string>& fragments) {
 
 }  // namespace
 
-// A labelmap with spacing (0, 0, 0) crashed inside CGAL's image wrapper (SIGSEGV).
+// A labelmap with spacing (0, 0, 0) crashes CGAL's image wrapper (SIGSEGV) if it reaches it.
 TEST(InputLimits, ZeroSpacingLabelmapIsRefusedNamingTheFile) {
   const ScratchDir scratch("zero_spacing");
   const fs::path& dir = scratch.path;
@@ -102,7 +102,7 @@ TEST(InputLimits, ZeroSpacingLabelmapIsRefusedNamingTheFile) {
   EXPECT_FALSE(fs::exists(dir / "m.vtu"));
 }
 
-// "threads": 100000 crashed in libgomp (SIGSEGV).
+// "threads": 100000 crashes libgomp (SIGSEGV) if it reaches it.
 TEST(InputLimits, HugeThreadCountIsRefusedNamingTheKey) {
   const ScratchDir scratch("threads");
   const fs::path& dir = scratch.path;
@@ -136,7 +136,7 @@ TEST(InputLimits, TinyMeshSizesAreRefusedNamingTheKey) {
   EXPECT_TRUE(filesIn(out).empty());
 }
 
-// An explicit duration of 1e308 s stepped for ever (until the 1e8-step budget).
+// An explicit duration of 1e308 s would step until the 1e8-step budget runs out.
 TEST(InputLimits, ExplicitDurationBeyondTheBudgetIsRefusedNamingTheKey) {
   const ScratchDir scratch("duration");
   const fs::path& dir = scratch.path;
@@ -165,7 +165,7 @@ TEST(InputLimits, UnreachableToleranceIsRefusedNamingTheKey) {
   EXPECT_NO_THROW(runSolveJob(parseScene(j.dump(), dir / "scene.json"), out, false));
 }
 
-// Repeated keys and 1e400 in a scene were an internal error (exit 1) or silently resolved.
+// Repeated keys (nlohmann keeps the last) and 1e400 (nlohmann throws out_of_range) are input errors.
 TEST(InputLimits, RepeatedKeysAndOverflowingNumbersExitThree) {
   const ScratchDir scratch("json");
   const fs::path& dir = scratch.path;

@@ -95,10 +95,10 @@ TEST(InputLimits, ZeroSpacingLabelmapIsRefusedNamingTheFile) {
   const fs::path out = dir / "out";
   const CliRun solve =
       runCli("solve --quiet --scene " + writeScene(labelmapScene(dir, "zero.nrrd").dump(), dir).string() + " --out " + out.string());
-  expectExit3(solve, {"zero.nrrd", "spacing (0, 0, 0)"});
+  expectExit3(solve, {"zero.nrrd: voxel spacing (0, 0, 0)"});
   EXPECT_TRUE(filesIn(out).empty());
   const CliRun mesh = runCli("mesh --labels " + (dir / "zero.nrrd").string() + " --out " + (dir / "m.vtu").string());
-  expectExit3(mesh, {"zero.nrrd", "spacing (0, 0, 0)"});
+  expectExit3(mesh, {"zero.nrrd: voxel spacing (0, 0, 0)"});
   EXPECT_FALSE(fs::exists(dir / "m.vtu"));
 }
 

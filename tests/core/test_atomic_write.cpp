@@ -21,8 +21,9 @@ TEST(AtomicWrite, FailedWriteLeavesNothingBehind) {
                OutputError);
   EXPECT_TRUE(fs::is_empty(dir)) << "temporary or target left behind";
   writeAtomically(target, [&](const fs::path& tmp) {
-    EXPECT_EQ(tmp.parent_path(), target.parent_path());
-    EXPECT_NE(tmp.filename().string().find("out.txt"), std::string::npos);  // extension kept
+    // A private directory beside the target, holding the target's own file name.
+    EXPECT_EQ(tmp.parent_path().parent_path(), target.parent_path());
+    EXPECT_EQ(tmp.filename(), target.filename());
     std::ofstream(tmp) << "whole";
   });
   std::ifstream in(target);

@@ -36,7 +36,7 @@ TEST(ImageGeometryCheck, AcceptsRotatedAndMirroredGrids) {
 }
 
 TEST(ImageGeometryCheck, RefusesZeroNegativeAndNonFiniteSpacing) {
-  for (const Eigen::Vector3d s : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(1, -1, 1),
+  for (const Eigen::Vector3d& s : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(1, -1, 1),
                                   Eigen::Vector3d(1, 1, std::numeric_limits<double>::quiet_NaN()),
                                   Eigen::Vector3d(std::numeric_limits<double>::infinity(), 1, 1)}) {
     ImageGeometry g;

@@ -79,6 +79,27 @@ TEST_P(RoundTrip, ScalarAndLabelImagesKeepGeometryAndValues) {
 
 INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values(".nrrd", ".nii.gz", ".mha"));
 
+// A detached NRRD (.nhdr + data file): the header names its data file by its final name, and
+// that file is there; nothing temporary is left.
+TEST(ImageOutput, DetachedNrrdHeaderNamesItsDataFileAsWritten) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_test_nhdr";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const ImageGeometry g = obliqueGeometry();
+  const auto lab = ramp<Label>(g);
+  writeLabelImage(lab, dir / "labels.nhdr");
+  std::ifstream in(dir / "labels.nhdr");
+  std::string line, dataFile;
+  while (std::getline(in, line))
+    if (line.rfind("data file: ", 0) == 0) dataFile = line.substr(11);
+  ASSERT_FALSE(dataFile.empty());
+  EXPECT_EQ(dataFile.find(".partial"), std::string::npos) << dataFile;
+  EXPECT_TRUE(fs::exists(dir / dataFile)) << dataFile;
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().rfind(".partial-", 0), std::string::npos) << e.path();
+  EXPECT_EQ(readLabelImage(dir / "labels.nhdr").data, lab.data);
+}
+
 TEST(ImageGeometry, IndexPhysicalRoundTrip) {
   const ImageGeometry g = obliqueGeometry();
   const Eigen::Vector3d ijk(2.5, -1.0, 3.25);

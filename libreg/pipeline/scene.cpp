@@ -13,6 +13,7 @@
 #include "materials/parameter_check.h"
 #include "pipeline/json_reader.h"
 #include "pipeline/scene_parts.h"
+#include "report/tsv_table.h"
 
 namespace brainshift {
 namespace {
@@ -365,6 +366,23 @@ Scene parseScene(const std::string& text, const fs::path& source) {
     s.outputs.result = o.string("result", s.outputs.result);
     s.outputs.report = o.string("report", s.outputs.report);
     s.outputs.history = o.string("history", s.outputs.history);
+    // Every output is a file of --out (the set is committed as one directory), and each
+    // name is taken once: the history's schema sidecar is a file of its own.
+    const std::vector<std::pair<std::string, std::string>> files = {
+        {"result", s.outputs.result}, {"report", s.outputs.report}, {"history", s.outputs.history}};
+    std::vector<std::pair<std::string, std::string>> taken;
+    for (const auto& [key, name] : files) {
+      if (key == "history" && name.empty()) continue;  // no history file
+      const fs::path p(name);
+      if (name.empty() || p.has_parent_path() || p.is_absolute() || name == "." || name == ".." || name[0] == '.')
+        o.fail(key, "'" + name + "' must be a plain file name: outputs go into the --out directory");
+      std::vector<std::string> mine = {name};
+      if (key == "history") mine.push_back(schemaPathFor(p).string());
+      for (const auto& m : mine)
+        for (const auto& [otherKey, other] : taken)
+          if (m == other) o.fail(key, "'" + m + "' is also outputs." + otherKey);
+      for (const auto& m : mine) taken.push_back({key, m});
+    }
     o.done();
   }
   top.done();

@@ -19,6 +19,7 @@
 #include "mesh/rigid_surface_aabb.h"
 #include "mesh/surface_io.h"
 #include "pipeline/contact_surface.h"
+#include "pipeline/output_staging.h"
 #include "pipeline/result_fields.h"
 #include "report/tsv_table.h"
 
@@ -165,6 +166,12 @@ BoundaryConditions sceneBoundaryConditions(const SceneLoads& loads, const FeMode
 }
 
 SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outDir, bool verbose) {
+  // The outputs are one set (an earlier run's result.vtu does not survive a failed solve),
+  // and the directory is taken first, so that an unwritable or busy --out fails before work.
+  const SceneOutputs& names = scene.outputs;
+  std::vector<std::string> owned = {names.result, names.report};
+  if (!names.history.empty()) owned.insert(owned.end(), {names.history, schemaPathFor(names.history).string()});
+  OutputStaging staging(outDir, owned);
   SolveJobReport rep;
   auto t = Clock::now();
   TetMesh mesh = scene.mesh.file.empty() ? meshSceneLabelmap(scene.mesh) : readMeshVtu(scene.mesh.file);
@@ -193,15 +200,8 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
   rep.stages.push_back({"solve", secondsSince(t)});
 
   t = Clock::now();
-  std::error_code ec;
-  std::filesystem::create_directories(outDir, ec);
-  if (ec) throw OutputError("cannot create output directory " + outDir.string() + ": " + ec.message());
   const Eigen::Matrix3Xd uv = u.leftCols(mesh.nodeCount());  // vertices (quadratic: drop midside nodes)
   rep.maxDisplacementMm = uv.colwise().norm().maxCoeff();
-  auto resolveOut = [&](const std::string& p) {
-    const std::filesystem::path path(p);
-    return path.is_absolute() ? path : outDir / path;
-  };
   if (rep.solve.converged()) {
     const TetResultFields f = computeTetFields(mesh, uv, scene.materials);
     MeshFields fields;
@@ -209,22 +209,26 @@ SolveJobReport runSolveJob(const Scene& scene, const std::filesystem::path& outD
     fields.cell.push_back({"J", f.J.transpose()});
     fields.cell.push_back({"green_strain", f.green});
     fields.cell.push_back({"cauchy_stress", f.cauchy});
-    const auto resultPath = resolveOut(scene.outputs.result);
-    writeMeshVtu(mesh, resultPath, fields);
-    rep.written.push_back(resultPath.string());
+    writeMeshVtu(mesh, staging.file(names.result), fields);
+    rep.written.push_back((outDir / names.result).string());
   }
   // A failed run's history stops at the failure: like result.vtu, written only on success.
-  if (rep.solve.converged() && scene.solver.type == SolverKind::Explicit && !scene.outputs.history.empty()) {
-    const auto historyPath = resolveOut(scene.outputs.history);
-    writeTsvTable(historyTable(history), historyPath);
-    rep.written.push_back(historyPath.string());
-    rep.written.push_back(schemaPathFor(historyPath).string());
+  if (rep.solve.converged() && scene.solver.type == SolverKind::Explicit && !names.history.empty()) {
+    const std::string schema = schemaPathFor(names.history).string();
+    writeTsvTable(historyTable(history), staging.file(names.history));
+    staging.adopt(schema);
+    rep.written.push_back((outDir / names.history).string());
+    rep.written.push_back((outDir / schema).string());
   }
-  const auto reportPath = resolveOut(scene.outputs.report);
-  rep.written.push_back(reportPath.string());
+  rep.written.push_back((outDir / names.report).string());
   rep.stages.push_back({"write", secondsSince(t)});
   const nlohmann::json j = toJson(rep);
-  writeAtomically(reportPath, [&](const std::filesystem::path& tmp) { std::ofstream(tmp) << j.dump(2) << "\n"; });
+  writeAtomically(staging.file(names.report), [&](const std::filesystem::path& tmp) {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f) throw OutputError((outDir / names.report).string() + ": write failed");
+  });
+  staging.commit();
   return rep;
 }
 

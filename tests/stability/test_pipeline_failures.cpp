@@ -4,6 +4,8 @@
 // naming the key or file, and the output directory gets nothing.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "../cli/cli_run.h"
 #include <sys/wait.h>
 
@@ -128,6 +130,41 @@ TEST(FailedSolve, OnlyTheReportIsWritten) {
   EXPECT_NEAR(c[2].get<double>(), 5.0, 2.5);
   EXPECT_GT(c[0].get<double>(), 4.0);
   EXPECT_GT(rep["min_J"].get<double>(), 0.0);  // the returned state is the last uninverted one
+}
+
+// A converged solve, then a failed one into the same directory: the failed run's set is
+// its report alone (the earlier result.vtu is gone), and a file of the user's stays.
+TEST(FailedSolve, AfterAConvergedRunNoOldResultRemains) {
+  const ScratchDir scratch("failed_after_good");
+  const fs::path& dir = scratch.path;
+  const fs::path out = dir / "out";
+  nlohmann::json j = cubeScene(dir);
+  ASSERT_TRUE(runSolveJob(parseScene(j.dump(), dir / "scene.json"), out, false).solve.converged());
+  EXPECT_EQ(filesIn(out), (std::set<std::string>{"result.vtu", "solve.json"}));
+  std::ofstream(out / "notes.txt") << "mine";
+  j["solver"]["max_iterations"] = 20;
+  EXPECT_FALSE(runSolveJob(parseScene(j.dump(), dir / "scene.json"), out, false).solve.converged());
+  EXPECT_EQ(filesIn(out), (std::set<std::string>{"notes.txt", "solve.json"}));
+  EXPECT_EQ(readJson(out / "solve.json")["converged"], false);
+}
+
+// Scene outputs are plain file names inside --out, each taken once; anything else is refused
+// naming the key.
+TEST(SceneOutputs, PathsOutsideTheOutputDirectoryAndCollisionsAreRefused) {
+  const ScratchDir scratch("scene_outputs");
+  const fs::path& dir = scratch.path;
+  for (const auto& [key, value, expect] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"result", "/tmp/elsewhere.vtu", "outputs.result"},
+           {"result", "../up.vtu", "outputs.result"},
+           {"report", "sub/solve.json", "outputs.report"},
+           {"report", "result.vtu", "is also outputs.result"},
+           {"history", "solve.json", "is also outputs.report"},
+           {"report", "history.schema.tsv", "'history.schema.tsv' is also outputs.report"}}) {
+    nlohmann::json j = cubeScene(dir);
+    j["outputs"] = {{"result", "result.vtu"}, {"report", "solve.json"}, {"history", "history.tsv"}};
+    j["outputs"][key] = value;
+    expectInputError([&] { parseScene(j.dump(), dir / "scene.json"); }, {expect});
+  }
 }
 
 // Explicit dynamics through the solve job driven far beyond what the tissue can follow (the

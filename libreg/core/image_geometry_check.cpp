@@ -26,4 +26,33 @@ void requireUsableGeometry(const ImageGeometry& g, const std::string& source) {
   }
 }
 
+namespace {
+// Axis-aligned LPS box of a grid's voxel corners, mm.
+void physicalBox(const ImageGeometry& g, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  lo = Eigen::Vector3d::Constant(INFINITY);
+  hi = Eigen::Vector3d::Constant(-INFINITY);
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d ijk((c & 1) ? g.size[0] - 0.5 : -0.5, (c & 2) ? g.size[1] - 0.5 : -0.5,
+                              (c & 4) ? g.size[2] - 0.5 : -0.5);
+    const Eigen::Vector3d x = g.indexToPhysical(ijk);
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+}
+}  // namespace
+
+void requireOverlap(const ImageGeometry& a, const std::string& sourceA, const ImageGeometry& b,
+                    const std::string& sourceB) {
+  Eigen::Vector3d aLo, aHi, bLo, bHi;
+  physicalBox(a, aLo, aHi);
+  physicalBox(b, bLo, bHi);
+  if ((aLo.array() < bHi.array()).all() && (bLo.array() < aHi.array()).all()) return;
+  std::ostringstream m;
+  m.precision(4);
+  m << sourceA << " and " << sourceB << " do not overlap in physical (LPS) space: boxes (" << aLo.transpose() << ")..("
+    << aHi.transpose() << ") and (" << bLo.transpose() << ")..(" << bHi.transpose()
+    << ") mm; check their origins and that both are images of this case";
+  throw InputError(m.str());
+}
+
 }  // namespace brainshift

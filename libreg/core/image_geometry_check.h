@@ -14,4 +14,9 @@ constexpr double kDirectionOrthonormalTolerance = 1e-6;
 /// orthonormal to kDirectionOrthonormalTolerance.
 void requireUsableGeometry(const ImageGeometry& geometry, const std::string& source);
 
+/// Throws InputError naming both sources when the physical (LPS) boxes of the two grids
+/// (voxel corners, axis-aligned) do not overlap: images of one patient in one frame must.
+void requireOverlap(const ImageGeometry& a, const std::string& sourceA, const ImageGeometry& b,
+                    const std::string& sourceB);
+
 }  // namespace brainshift

@@ -25,6 +25,8 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/available_memory.h"
+#include "core/input_file.h"
 #include "image/gzip_check.h"
 #include "image/itk_bridge.h"
 
@@ -48,9 +50,35 @@ using IOComponent = itk::IOComponentEnum;
 
 // Opens the header and checks what every image input needs: exists, readable, 3-D, scalar,
 // non-empty. Returns the IO object (its component type decides label/scalar handling).
+// A header claiming more voxels than an int index reaches, or than fit in the memory still
+// available (as 4-byte voxels, twice: ITK's buffer and ours), is refused before anything is
+// allocated: otherwise the allocation fails deep inside ITK (std::bad_alloc, exit 1).
+void refuseOversizedImage(const itk::ImageIOBase& io, const std::filesystem::path& path) {
+  double voxels = 1;
+  std::string dims;
+  for (unsigned a = 0; a < 3; ++a) {
+    const double n = static_cast<double>(io.GetDimensions(a));
+    if (n > std::numeric_limits<int>::max())
+      throw InputError(path.string() + ": the header claims " + std::to_string(io.GetDimensions(a)) +
+                       " voxels along axis " + std::to_string(a) + ", more than 2^31 − 1");
+    voxels *= n;
+    dims += (a ? " x " : "") + std::to_string(io.GetDimensions(a));
+  }
+  const double need = 2 * 4 * voxels, available = availableMemoryBytes();
+  if (voxels > std::numeric_limits<int>::max() || (std::isfinite(available) && need > available)) {
+    std::ostringstream m;
+    m.precision(3);
+    m << path.string() << ": the header claims " << dims << " voxels (" << need / 1e9
+      << " GB to read), more than " << (voxels > std::numeric_limits<int>::max() ? "an image here may hold (2^31 − 1 voxels)"
+                                                                                   : "the memory available");
+    if (std::isfinite(available)) m << " (" << available / 1e9 << " GB available)";
+    throw InputError(m.str());
+  }
+}
+
 itk::ImageIOBase::Pointer inspect(const std::filesystem::path& path) {
   detail::registerImageIO();
-  if (!std::filesystem::is_regular_file(path)) throw InputError("image file not found: " + path.string());
+  requireInputFile(path, "image");
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
   if (!io)
     throw InputError("cannot read image (unknown format or corrupt header): " + path.string());
@@ -68,6 +96,7 @@ itk::ImageIOBase::Pointer inspect(const std::filesystem::path& path) {
                      std::to_string(io->GetNumberOfComponents()) + " components per voxel");
   for (unsigned a = 0; a < 3; ++a)
     if (io->GetDimensions(a) == 0) throw InputError(path.string() + ": image is empty (zero size)");
+  refuseOversizedImage(*io, path);
   return io;
 }
 
@@ -415,6 +444,11 @@ void writeAs(const Image<T>& img, const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+ImageGeometry readImageGeometry(const std::filesystem::path& path) {
+  const auto io = inspect(path);
+  return headerGeometry(*io, path);
+}
 
 ScalarImage readScalarImage(const std::filesystem::path& path) {
   const auto io = inspect(path);

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace brainshift {
 namespace {
@@ -102,7 +103,7 @@ void checkPolyData(vtkPolyData& pd, const std::filesystem::path& path) {
 }  // namespace
 
 TriangleSurface readSurface(const std::filesystem::path& path, SurfaceSpace space) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError("surface file not found: " + path.string());
+  requireInputFile(path, "surface");
   const std::string ext = path.extension().string();
   vtkObject::GlobalWarningDisplayOff();  // a corrupt file is reported once, by us, naming it
   vtkSmartPointer<vtkPolyData> pd;

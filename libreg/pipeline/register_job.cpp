@@ -138,6 +138,8 @@ LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& o
   pending.intraopT1 = async([&in] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
   LabelImage labels = labelsRead.get();
   requireUsableGeometry(labels.geometry, in.preopLabels.string());
+  // Before meshing: a T1 of another case (or another frame) would fail only after it.
+  requireOverlap(readImageGeometry(in.preopImage), in.preopImage.string(), labels.geometry, in.preopLabels.string());
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
   const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
   for (Label l : opt.voidLabels)
@@ -236,9 +238,13 @@ void holdAndDrive(const TetMesh& mesh, const RegistrationOptions& opt, Mechanics
   for (std::size_t k = 0; k < m.loads.ids.size(); ++k)
     m.bc.prescribed.push_back({m.loads.ids[k], m.loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
   m.conditions = m.loads.summary;
-  if (opt.fixedInferiorMm > 0)
+  if (opt.fixedInferiorMm > 0) {
+    const bool labelMeshed = (mesh.labels.array() == static_cast<int>(opt.fixedLabel)).any();
     m.conditions.push_back(std::to_string(m.bc.fixedNodes.size()) + " exterior nodes fixed within " +
-                           num(opt.fixedInferiorMm) + " mm of the inferior end of label " + std::to_string(opt.fixedLabel));
+                           num(opt.fixedInferiorMm) + " mm of the inferior end of " +
+                           (labelMeshed ? "label " + std::to_string(opt.fixedLabel)
+                                        : "the mesh (label " + std::to_string(opt.fixedLabel) + " is not meshed)"));
+  }
   if (!opt.skullContact) return;
   const std::set<int> fixed(m.bc.fixedNodes.begin(), m.bc.fixedNodes.end());
   for (int n : exteriorNodes(mesh))

@@ -71,7 +71,9 @@ std::string modelledSummary(const RegistrationOptions& opt, int tets, const std:
   m += std::string(opt.skullContact ? (opt.skullSurface == SkullSurface::Smoothed ? ", frictionless contact with the smoothed skull"
                                                                                    : ", frictionless skull contact")
                                     : "") +
-       (opt.fixedInferiorMm > 0 ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed" : "") +
+       (opt.fixedInferiorMm <= 0 ? std::string()
+        : meshLabels.count(static_cast<int>(opt.fixedLabel)) ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed"
+                                                             : std::string(", inferior end of the mesh fixed")) +
        (opt.solver == RegistrationSolver::Newton
             ? "; Newton (" + std::to_string(iterations) + " iterations)"
             : "; dynamic relaxation to " + num(opt.toleranceMm) + " mm (" + std::to_string(iterations) + " steps)");

@@ -1,9 +1,11 @@
 #include "pipeline/registration_scene.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "pipeline/json_reader.h"
 #include "pipeline/scene_parts.h"
 
@@ -24,7 +26,7 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     if (!required && !o.has(key)) return {};
     fs::path p = o.string(key);
     if (p.is_relative()) p = base / p;
-    if (!fs::exists(p)) o.fail(key, "file not found: " + p.string());
+    if (const std::string why = inputFileProblem(p); !why.empty()) o.fail(key, why);
     return p;
   };
   {
@@ -66,9 +68,13 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
       }
       if (o.meshLabels.empty()) m.fail("labels", "at least one label");
     }
+    const bool fixedGiven = m.has("fixed_label");
     const int fixedLabel = m.integer("fixed_label", o.fixedLabel);
     if (fixedLabel <= 0 || fixedLabel > 65535) m.fail("fixed_label", "label values are 1..65535");
     o.fixedLabel = static_cast<Label>(fixedLabel);
+    // A label named on purpose must be meshed (the default falls back to the mesh's inferior end).
+    if (fixedGiven && std::find(o.meshLabels.begin(), o.meshLabels.end(), o.fixedLabel) == o.meshLabels.end())
+      m.fail("fixed_label", "label " + std::to_string(fixedLabel) + " is not among the meshed labels (model.labels)");
     o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
     if (!(o.fixedInferiorMm >= 0)) m.fail("fixed_inferior_mm", "must be ≥ 0 (0: nothing fixed)");
     o.skullContact = m.boolean("skull_contact", o.skullContact);

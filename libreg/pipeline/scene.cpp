@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/thread_count.h"
 #include "fem/newton_solver.h"
 #include "materials/parameter_check.h"
@@ -40,7 +41,7 @@ fs::path resolvePath(const fs::path& base, const std::string& p) {
 
 fs::path existingFile(JsonObject& o, const std::string& key, const fs::path& base) {
   const fs::path p = resolvePath(base, o.string(key));
-  if (!fs::is_regular_file(p)) o.fail(key, "file not found: " + p.string());
+  if (const std::string why = inputFileProblem(p); !why.empty()) o.fail(key, why);
   return p;
 }
 

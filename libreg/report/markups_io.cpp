@@ -7,6 +7,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace brainshift {
 namespace {
@@ -183,7 +184,7 @@ void writeMarkupsJson(const PointList& list, const std::filesystem::path& path, 
 }
 
 PointList readPointList(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError("point list file not found: " + path.string());
+  requireInputFile(path, "point list");
   const std::string name = lower(path.filename().string());
   if (endsWith(name, ".json")) return readMarkupsJson(path);
   if (endsWith(name, ".fcsv")) return readFcsv(path);

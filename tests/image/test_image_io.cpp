@@ -311,3 +311,36 @@ TEST(Labelmap, CountsAndRequiredLabels) {
 TEST(ImageOutput, MissingOutputDirectoryIsAnOutputError) {
   EXPECT_THROW(writeLabelImage(ramp<Label>(obliqueGeometry()), "/nonexistent/out.nrrd"), OutputError);
 }
+
+// Headers that claim more voxels than can be held are refused before any allocation (they
+// used to end in std::bad_alloc inside ITK, exit 1), naming the file and the sizes.
+TEST(ImageInput, HeaderClaimingAHugeImageIsRefusedBeforeAllocating) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_test_huge_header";
+  fs::create_directories(dir);
+  for (const std::string sizes : {"100000 100000 100000", "32767 32767 32767"}) {
+    const fs::path p = dir / "huge.nrrd";
+    std::ofstream(p) << "NRRD0004\ntype: short\ndimension: 3\nsizes: " << sizes
+                     << "\nencoding: raw\nendian: little\nspace: left-posterior-superior\n"
+                        "space directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (0,0,0)\n\n";
+    try {
+      readLabelImage(p);
+      FAIL() << "accepted " << sizes;
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(p.string()), std::string::npos) << m;
+      EXPECT_NE(m.find("the header claims"), std::string::npos) << m;
+    }
+    EXPECT_THROW(readScalarImage(p), InputError);
+  }
+  fs::remove_all(dir);
+}
+
+// /dev/null exists but is no image: said so, not "file not found".
+TEST(ImageInput, DeviceIsNotAnImageFile) {
+  try {
+    readLabelImage("/dev/null");
+    FAIL() << "/dev/null accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+}

@@ -197,6 +197,30 @@ TEST(RegisterJob, SurfaceAwayFromTheBrainIsAnInputErrorNamingItAndWritesNothing)
   EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
 }
 
+// A T1 that does not overlap the labelmap (another case, another frame) is refused before
+// meshing, naming both files; nothing is written.
+TEST(RegisterJob, T1AwayFromTheLabelsIsRefusedBeforeMeshing) {
+  const fs::path out = fs::temp_directory_path() / "brainshift_register_far_t1";
+  fs::remove_all(out);
+  RegistrationInputs in = inputs();
+  ScalarImage t1 = readScalarImage(in.preopImage);
+  t1.geometry.origin.x() += 1000;
+  const fs::path far = out.string() + "_t1.nrrd";
+  writeScalarImage(t1, far);
+  in.preopImage = far;
+  try {
+    runRegistration(in, coarse(), out);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(far.string()), std::string::npos) << m;
+    EXPECT_NE(m.find(in.preopLabels.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("do not overlap"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(far);
+}
+
 TEST(RegisterJob, LandmarkOutsideTheBrainIsAnInputErrorNamingIt) {
   const fs::path out = fs::temp_directory_path() / "brainshift_register_far_landmark";
   fs::remove_all(out);
@@ -489,6 +513,10 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   const RegistrationOptions mats = parse("\"materials\": [{\"labels\": [2], \"model\": \"neo-hookean\", \"E_Pa\": 50, \"nu\": 0.1}]");
   EXPECT_NEAR(smallStrainModuli(labelMaterial(mats, 3)).mu, 3 * smallStrainModuli(mats.parenchyma).mu, 1e-9);
   expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");
+  // A fixed label named on purpose must be meshed (with the defaults' labels 1-4, or named ones).
+  expectError("\"fixed_label\": 99", "fixed_label: label 99 is not among the meshed labels");
+  expectError("\"labels\": [1, 2, 3], \"fixed_label\": 4", "fixed_label: label 4 is not among the meshed labels");
+  EXPECT_EQ(parse("\"labels\": [1, 2, 3, 4], \"fixed_label\": 4").fixedLabel, 4);
   // A void label must be meshed: checked when the job runs.
   RegistrationOptions bad = coarse();
   bad.voidLabels = {7};

@@ -16,6 +16,7 @@
 #include "mesh/mesh_io.h"
 #include "pipeline/scene.h"
 #include "pipeline/solve_job.h"
+#include "cube_scene.h"
 #include "stability_util.h"
 
 using namespace brainshift;
@@ -26,26 +27,6 @@ namespace {
 
 using test::CliRun;
 using test::runCli;
-
-// A 10 mm cube (4³ cells) as `dir`/cube.vtu and a DR scene on it (bottom fixed, top pressed 1 mm).
-nlohmann::json cubeScene(const fs::path& dir) {
-  fs::create_directories(dir);
-  writeMeshVtu(boxMesh({}), dir / "cube.vtu");
-  return nlohmann::json::parse(R"({
-    "mesh": {"file": "cube.vtu"},
-    "materials": [{"labels": [1], "model": "neo-hookean", "E_Pa": 3000, "nu": 0.49}],
-    "boundary_conditions": [
-      {"type": "fixed", "nodes": {"plane": {"point": [0, 0, 0.001], "normal": [0, 0, -1]}}},
-      {"type": "displacement", "displacement_mm": [0, 0, -1], "nodes": {"plane": {"point": [0, 0, 9.999], "normal": [0, 0, 1]}}}
-    ],
-    "solver": {"type": "dynamic-relaxation", "tolerance_mm": 0.01, "threads": 1}
-  })");
-}
-
-fs::path writeScene(const std::string& text, const fs::path& dir) {
-  std::ofstream(dir / "scene.json") << text;
-  return dir / "scene.json";
-}
 
 // A 2 mm-voxel labelmap (40 mm cube) with labels 1–4 as slabs.
 LabelImage slabLabels() {
@@ -94,7 +75,7 @@ TEST(InputLimits, ZeroSpacingLabelmapIsRefusedNamingTheFile) {
   writeZeroSpacingNrrd(slabLabels(), dir / "zero.nrrd");
   const fs::path out = dir / "out";
   const CliRun solve =
-      runCli("solve --quiet --scene " + writeScene(labelmapScene(dir, "zero.nrrd").dump(), dir).string() + " --out " + out.string());
+      runCli("solve --quiet --scene " + writeScene(labelmapScene(dir, "zero.nrrd"), dir).string() + " --out " + out.string());
   expectExit3(solve, {"zero.nrrd: voxel spacing (0, 0, 0)"});
   EXPECT_TRUE(filesIn(out).empty());
   const CliRun mesh = runCli("mesh --labels " + (dir / "zero.nrrd").string() + " --out " + (dir / "m.vtu").string());
@@ -109,7 +90,7 @@ TEST(InputLimits, HugeThreadCountIsRefusedNamingTheKey) {
   nlohmann::json j = cubeScene(dir);
   j["solver"]["threads"] = 100000;
   const fs::path out = dir / "out";
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"solver.threads: thread count 100000 is outside 0..256"});
   EXPECT_TRUE(filesIn(out).empty());
 }
@@ -123,15 +104,15 @@ TEST(InputLimits, TinyMeshSizesAreRefusedNamingTheKey) {
   nlohmann::json j = labelmapScene(dir, "slabs.nrrd");
   j["mesh"]["size_mm"] = 0.1;
   const fs::path out = dir / "out";
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"scene.json: mesh.size_mm: cell size 0.1 mm predicts about", "above the limit of 2e+07"});
   j = labelmapScene(dir, "slabs.nrrd");
   j["mesh"]["label_size_mm"] = {{"3", 0.001}};
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"scene.json: mesh.label_size_mm (label 3): cell size 0.001 mm"});
   j = labelmapScene(dir, "slabs.nrrd");
   j["mesh"]["refine"] = {{{"centre_lps_mm", {20, 20, 20}}, {"radius_mm", 10}, {"size_mm", 0.01}}};
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"scene.json: mesh.refine (a refinement ball's size_mm): cell size 0.01 mm"});
   EXPECT_TRUE(filesIn(out).empty());
 }
@@ -143,10 +124,10 @@ TEST(InputLimits, ExplicitDurationBeyondTheBudgetIsRefusedNamingTheKey) {
   nlohmann::json j = cubeScene(dir);
   j["solver"] = {{"type", "explicit"}, {"duration_s", 1e308}, {"threads", 1}};
   const fs::path out = dir / "out";
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"solver.duration_s", "step budget of 100000000"});
   j["solver"] = {{"type", "explicit"}, {"duration_s", 0.05}, {"max_iterations", 10}, {"threads", 1}};
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"solver.duration_s", "step budget of 10 "});
   EXPECT_TRUE(filesIn(out).empty());
 }
@@ -158,7 +139,7 @@ TEST(InputLimits, UnreachableToleranceIsRefusedNamingTheKey) {
   nlohmann::json j = cubeScene(dir);
   j["solver"]["tolerance_mm"] = 1e-300;
   const fs::path out = dir / "out";
-  expectExit3(runCli("solve --quiet --scene " + writeScene(j.dump(), dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeScene(j, dir).string() + " --out " + out.string()),
               {"scene.json: solver.tolerance_mm: 1e-300 mm is below the smallest reachable tolerance"});
   EXPECT_TRUE(filesIn(out).empty());
   j["solver"]["tolerance_mm"] = 1e-7;  // above 1e-9 × the cube's 17.3 mm extent: accepted
@@ -173,11 +154,11 @@ TEST(InputLimits, RepeatedKeysAndOverflowingNumbersExitThree) {
   const fs::path out = dir / "out";
   std::string twice = text;
   twice.insert(twice.rfind('}'), R"(, "solver": {"type": "newton"})");
-  expectExit3(runCli("solve --quiet --scene " + writeScene(twice, dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeSceneText(twice, dir).string() + " --out " + out.string()),
               {"scene.json: solver: key given twice"});
   std::string overflow = text;
   overflow.replace(overflow.find("0.01"), 4, "1e400");
-  expectExit3(runCli("solve --quiet --scene " + writeScene(overflow, dir).string() + " --out " + out.string()),
+  expectExit3(runCli("solve --quiet --scene " + writeSceneText(overflow, dir).string() + " --out " + out.string()),
               {"scene.json: solver.tolerance_mm: ", "1e400"});
   EXPECT_TRUE(filesIn(out).empty());
 }

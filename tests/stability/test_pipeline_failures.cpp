@@ -22,6 +22,7 @@
 #include "pipeline/register_job.h"
 #include "pipeline/scene.h"
 #include "pipeline/solve_job.h"
+#include "cube_scene.h"
 #include "stability_util.h"
 
 using namespace brainshift;
@@ -32,27 +33,6 @@ namespace {
 
 using test::CliRun;
 using test::runCli;
-
-// A 10 mm cube (4³ cells) written as `dir`/cube.vtu, and a scene on it: bottom fixed, top
-// pressed 1 mm; tests patch one piece.
-nlohmann::json cubeScene(const fs::path& dir) {
-  fs::create_directories(dir);
-  writeMeshVtu(boxMesh({}), dir / "cube.vtu");
-  return nlohmann::json::parse(R"({
-    "mesh": {"file": "cube.vtu"},
-    "materials": [{"labels": [1], "model": "neo-hookean", "E_Pa": 3000, "nu": 0.49}],
-    "boundary_conditions": [
-      {"type": "fixed", "nodes": {"plane": {"point": [0, 0, 0.001], "normal": [0, 0, -1]}}},
-      {"type": "displacement", "displacement_mm": [0, 0, -1], "nodes": {"plane": {"point": [0, 0, 9.999], "normal": [0, 0, 1]}}}
-    ],
-    "solver": {"type": "dynamic-relaxation", "tolerance_mm": 0.01, "threads": 1}
-  })");
-}
-
-fs::path writeScene(const nlohmann::json& j, const fs::path& dir) {
-  std::ofstream(dir / "scene.json") << j.dump(2);
-  return dir / "scene.json";
-}
 
 nlohmann::json readJson(const fs::path& p) {
   std::ifstream in(p);

@@ -17,10 +17,13 @@ namespace brainshift {
 namespace fs = std::filesystem;
 
 namespace {
-// Absolute, normalised, without a trailing separator ("out/" and "out" are one directory).
+// Absolute, normalised, without a trailing separator ("out/" and "out" are one directory);
+// a symbolic link to a directory stands for that directory (the link itself stays).
 fs::path normalised(const fs::path& p) {
   fs::path a = fs::absolute(p).lexically_normal();
   if (a.filename().empty()) a = a.parent_path();
+  std::error_code ec;
+  if (fs::is_symlink(a, ec) && fs::is_directory(a, ec)) a = fs::canonical(a, ec);
   return a;
 }
 

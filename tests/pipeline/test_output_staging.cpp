@@ -62,6 +62,23 @@ TEST(OutputStaging, CommitReplacesTheOwnedSetAndKeepsOtherFiles) {
   EXPECT_EQ(countPrefixed(root, ".out.staging-"), 0);
 }
 
+// --out given as a symbolic link to a directory: the directory it points to gets the new set,
+// and the link stays a link.
+TEST(OutputStaging, SymbolicLinkToTheOutputDirectoryStaysALink) {
+  const fs::path root = scratch("symlink"), real = root / "real", link = root / "link";
+  fs::create_directories(real);
+  put(real / "a.txt", "old");
+  fs::create_directory_symlink(real, link);
+  {
+    OutputStaging s(link, {"a.txt"});
+    put(s.file("a.txt"), "new");
+    s.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(get(real / "a.txt"), "new");
+  EXPECT_EQ(get(link / "a.txt"), "new");
+}
+
 // Without a commit (a failed job) the earlier set is untouched and no output directory is
 // created where there was none.
 TEST(OutputStaging, NoCommitLeavesTheEarlierSet) {

@@ -11,6 +11,7 @@ BRAINSHIFT_PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libinsighttoolkit5-dev libgdcm-tools libvtk9-dev libcgal-dev libtet1.5-dev
   nlohmann-json3-dev libgtest-dev libcli11-dev libsuitesparse-dev zlib1g-dev
+  libhdf5-dev  # HDF5 of ITK's .h5 transforms, used directly to silence its error printing
   libopenblas0-openmp  # optimised BLAS for CHOLMOD (Debian defaults to the ~10x slower reference BLAS)
   python3-matplotlib  # PNG plots of tools/bench/bench_register (run with /usr/bin/python3)
   elastix  # B-spline intensity registration, the baseline of tools/bench/bench_elastix (docs/benchmarks.md)

@@ -8,3 +8,8 @@ add_library(reg_warp STATIC
 target_include_directories(reg_warp PUBLIC ${PROJECT_SOURCE_DIR}/libreg)
 target_link_libraries(reg_warp PUBLIC reg_core PRIVATE reg_image brainshift_itk OpenMP::OpenMP_CXX)
 brainshift_target_defaults(reg_warp)
+# HDF5 (libhdf5-dev, which ITK's own -dev package needs) directly, only to switch off its
+# automatic error printing: a bad .h5 is then reported by our message alone.
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_include_directories(reg_warp SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(reg_warp PRIVATE ${HDF5_C_LIBRARIES})

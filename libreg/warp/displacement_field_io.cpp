@@ -9,6 +9,7 @@
 #include <itkMetaDataObject.h>
 #include <itkTransformFileReader.h>
 #include <itkTransformFileWriter.h>
+#include <itk_hdf5.h>
 
 #include <algorithm>
 #include <cctype>
@@ -26,9 +27,14 @@ namespace {
 
 using FieldTransform = itk::DisplacementFieldTransform<double, 3>;
 
+// HDF5's automatic error stack printing is switched off: a bad .h5 is reported once, by our
+// InputError naming the file, instead of after a page of HDF5-DIAG lines on stderr.
 void registerTransformIO() {
   static std::once_flag once;
-  std::call_once(once, [] { itk::HDF5TransformIOFactory::RegisterOneFactory(); });
+  std::call_once(once, [] {
+    itk::HDF5TransformIOFactory::RegisterOneFactory();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
 }
 
 void checkField(const DisplacementImage& field, const std::filesystem::path& path) {
@@ -58,7 +64,12 @@ DisplacementImage readH5(const std::filesystem::path& path) {
   try {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
-    throw InputError("cannot read transform file " + path.string() + ": " + e.GetDescription());
+    // ITK's message lists the IO classes it tried; its first line says what went wrong.
+    const std::string what = e.GetDescription();
+    const bool noIO = what.find("Could not create Transform IO object") != std::string::npos;
+    throw InputError("cannot read transform file " + path.string() + ": " +
+                     (noIO ? std::string("not a readable HDF5 transform file (truncated or corrupt?)")
+                           : what.substr(0, what.find('\n'))));
   }
   const auto* list = reader->GetTransformList();
   if (list->empty()) throw InputError(path.string() + ": the transform file holds no transform");

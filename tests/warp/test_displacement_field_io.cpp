@@ -199,3 +199,24 @@ TEST(DisplacementFieldIO, BadPathsNameTheFile) {
   EXPECT_FALSE(fs::exists(wrongExt));
   EXPECT_FALSE(hasPartialFiles(dir.path));
 }
+
+// A truncated .h5 is one clear InputError naming the file, with none of HDF5's own
+// diagnostics on stderr before it.
+TEST(DisplacementFieldIO, TruncatedH5IsOneMessageWithoutHdf5Diagnostics) {
+  const fs::path dir = fs::temp_directory_path() / "brainshift_test_truncated_h5";
+  fs::create_directories(dir);
+  writeDisplacementFieldH5(testField(), dir / "field.h5");
+  fs::resize_file(dir / "field.h5", fs::file_size(dir / "field.h5") / 2);
+  testing::internal::CaptureStderr();
+  try {
+    readDisplacementField(dir / "field.h5");
+    ADD_FAILURE() << "truncated .h5 accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find((dir / "field.h5").string()), std::string::npos) << m;
+    EXPECT_NE(m.find("not a readable HDF5 transform file"), std::string::npos) << m;
+  }
+  const std::string printed = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(printed.find("HDF5-DIAG"), std::string::npos) << printed;
+  fs::remove_all(dir);
+}

@@ -26,7 +26,7 @@ double regularTetVolume(double edgeMm);
 /// the meshed volume) over regularTetVolume(the ball's size). Conservative: CGAL's size bounds
 /// the circumradius R, a regular tet of circumradius R has edge 1.63 R, and taking the size as
 /// the edge predicts 4.3× the tets of regular tets at that size; CGAL's irregular tets bring
-/// the margin down (about 1.5× the count CGAL makes on a 3 mm slab mesh, tests/mesh).
+/// the margin down, but the prediction stays above the count CGAL makes.
 TetCountEstimate estimateTetCount(const LabelImage& labels, const std::set<Label>& meshed,
                                   const ImageMeshOptions& options);
 

@@ -8,7 +8,8 @@ namespace brainshift {
 
 double regularTetVolume(double edgeMm) { return edgeMm * edgeMm * edgeMm / (6.0 * std::sqrt(2.0)); }
 
-// On the 3 mm slab labelmap of tests/mesh it predicts 2 514 tets where CGAL makes 1 662.
+// On a 20 mm two-slab labelmap at 3 mm it predicts 2 514 tets where CGAL makes 1 662
+// (TetCountEstimate.OverestimatesCgal prints both).
 TetCountEstimate estimateTetCount(const LabelImage& labels, const std::set<Label>& meshed,
                                   const ImageMeshOptions& o) {
   std::vector<std::size_t> count(std::size_t{1} << 16, 0);  // Label is 16-bit: a flat histogram

@@ -28,7 +28,6 @@ class AugmentedLagrangianContact {
 
   int size() const { return nc_; }             ///< contact nodes (0 without a surface)
   int activeCount() const { return activeCount_; }  ///< nodes in the active set after the last updateMultipliers
-  double penalty() const { return k_; }        ///< k, µN/mm
   double penetration() const { return penetration_; }  ///< max g at the last updateMultipliers, mm
   int updates() const { return updates_; }     ///< multiplier updates so far
 

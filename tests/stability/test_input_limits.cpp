@@ -16,7 +16,7 @@
 #include "mesh/mesh_io.h"
 #include "pipeline/scene.h"
 #include "pipeline/solve_job.h"
-#include "cube_scene.h"
+#include "stability_fixtures.h"
 #include "stability_util.h"
 
 using namespace brainshift;
@@ -27,18 +27,6 @@ namespace {
 
 using test::CliRun;
 using test::runCli;
-
-// A 2 mm-voxel labelmap (40 mm cube) with labels 1–4 as slabs.
-LabelImage slabLabels() {
-  LabelImage l;
-  l.geometry.size = {20, 20, 20};
-  l.geometry.spacing = Eigen::Vector3d::Constant(2.0);
-  l.data.assign(l.geometry.voxelCount(), 0);
-  for (int k = 2; k < 18; ++k)
-    for (int j = 2; j < 18; ++j)
-      for (int i = 2; i < 18; ++i) l.data[l.geometry.linear(i, j, k)] = k < 5 ? 4 : (i < 6 ? 2 : (i > 13 ? 3 : 1));
-  return l;
-}
 
 // `labels` as a raw NRRD whose space directions are all zero vectors (spacing 0, 0, 0).
 void writeZeroSpacingNrrd(const LabelImage& labels, const fs::path& path) {

@@ -22,7 +22,7 @@
 #include "pipeline/register_job.h"
 #include "pipeline/scene.h"
 #include "pipeline/solve_job.h"
-#include "cube_scene.h"
+#include "stability_fixtures.h"
 #include "stability_util.h"
 
 using namespace brainshift;
@@ -48,18 +48,6 @@ void expectInputError(F&& f, const std::vector<std::string>& fragments) {
   } catch (const InputError& e) {
     for (const auto& s : fragments) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what();
   }
-}
-
-// A small labelmap (2 mm voxels, 40 mm cube) with the registration's labels 1–4 as slabs.
-LabelImage slabLabels() {
-  LabelImage l;
-  l.geometry.size = {20, 20, 20};
-  l.geometry.spacing = Eigen::Vector3d::Constant(2.0);
-  l.data.assign(l.geometry.voxelCount(), 0);
-  for (int k = 2; k < 18; ++k)
-    for (int j = 2; j < 18; ++j)
-      for (int i = 2; i < 18; ++i) l.data[l.geometry.linear(i, j, k)] = k < 5 ? 4 : (i < 6 ? 2 : (i > 13 ? 3 : 1));
-  return l;
 }
 
 ScalarImage imageLike(const LabelImage& l) {

@@ -10,6 +10,24 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 option(BRAINSHIFT_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 option(BRAINSHIFT_BUILD_TESTS "Build the GoogleTest suite" ON)
+# tools/test --sanitize: every target of ours with AddressSanitizer and UndefinedBehaviorSanitizer;
+# any report aborts the test that made it.
+option(BRAINSHIFT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(BRAINSHIFT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# tools/fuzz: libFuzzer harnesses of the readers (tests/fuzz), with clang; the rest of the
+# project's code they link is instrumented for coverage and checked by ASan and UBSan.
+option(BRAINSHIFT_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
+if(BRAINSHIFT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BRAINSHIFT_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- dependencies: Debian 12 packages only ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -42,12 +60,17 @@ add_library(brainshift_itk INTERFACE)
 target_include_directories(brainshift_itk SYSTEM INTERFACE ${ITK_INCLUDE_DIRS})
 target_compile_definitions(brainshift_itk INTERFACE ITK_USE_SYSTEM_EIGEN)
 target_link_libraries(brainshift_itk INTERFACE ${ITK_LIBRARIES})
+if(BRAINSHIFT_FUZZ)  # ITK's headers accept only GCC: see tests/fuzz/itk_clang/itk_as_gcc.h
+  target_compile_options(brainshift_itk INTERFACE -Wno-builtin-macro-redefined
+                         "SHELL:-include ${PROJECT_SOURCE_DIR}/tests/fuzz/itk_clang/itk_as_gcc.h")
+endif()
 
 # Warnings on for every target of ours.
 function(brainshift_target_defaults target)
   # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels (-march=native).
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
-    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> $<$<CONFIG:Release>:-O3>)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+    $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local -Wno-maybe-uninitialized>
+    $<$<CXX_COMPILER_ID:Clang>:-Wshadow-uncaptured-local> $<$<CONFIG:Release>:-O3>)
   if(BRAINSHIFT_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
@@ -58,6 +81,9 @@ add_subdirectory(data-synthetic)
 add_subdirectory(tools)
 
 
+if(BRAINSHIFT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(BRAINSHIFT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -17,13 +17,19 @@ BRAINSHIFT_PACKAGES=(
   elastix  # B-spline intensity registration, the baseline of tools/bench/bench_elastix (docs/benchmarks.md)
 )
 
+# Only for tools/fuzz (libFuzzer is clang's) and tools/test, which runs it.
+BRAINSHIFT_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+
+# install_packages [PACKAGE...]: the project's packages, or the ones named.
 install_packages() {
+  local wanted=("${BRAINSHIFT_PACKAGES[@]}")
+  [ $# -gt 0 ] && wanted=("$@")
   local missing=()
-  for p in "${BRAINSHIFT_PACKAGES[@]}"; do
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then
-    echo "[setup] all ${#BRAINSHIFT_PACKAGES[@]} Debian packages present"
+    echo "[setup] all ${#wanted[@]} Debian packages present"
     return
   fi
   echo "[setup] installing: ${missing[*]}"
@@ -40,4 +46,21 @@ build_release() {
   echo "[setup] building Release in $BUILD_DIR with $JOBS jobs"
   cmake -S "$BRAINSHIFT_ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
   cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+# tools/test --sanitize: the whole suite with AddressSanitizer and UndefinedBehaviorSanitizer.
+build_sanitize() {
+  local dir="${BRAINSHIFT_SANITIZE_BUILD_DIR:-$BRAINSHIFT_ROOT/build-sanitize}"
+  echo "[setup] building ASan+UBSan in $dir with $JOBS jobs"
+  cmake -S "$BRAINSHIFT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DBRAINSHIFT_SANITIZE=ON
+  cmake --build "$dir" -j "$JOBS"
+}
+
+# tools/fuzz: the libFuzzer harnesses only (tests/fuzz), with clang.
+build_fuzz() {
+  local dir="${BRAINSHIFT_FUZZ_BUILD_DIR:-$BRAINSHIFT_ROOT/build-fuzz}"
+  echo "[setup] building the fuzz harnesses in $dir with $JOBS jobs"
+  CC=clang CXX=clang++ cmake -S "$BRAINSHIFT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release \
+    -DBRAINSHIFT_FUZZ=ON -DBRAINSHIFT_BUILD_TESTS=OFF
+  cmake --build "$dir" -j "$JOBS" --target fuzz_image_reader fuzz_surface_reader fuzz_markups_reader fuzz_scene
 }

@@ -29,9 +29,17 @@
 #include "core/input_file.h"
 #include "image/gzip_check.h"
 #include "image/itk_bridge.h"
+#include "image/library_messages.h"
 
 namespace brainshift {
 namespace detail {
+
+std::unique_lock<std::mutex> nrrdLock(const std::filesystem::path& path) {
+  static std::mutex teem;
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".nrrd" || ext == ".nhdr" ? std::unique_lock<std::mutex>(teem) : std::unique_lock<std::mutex>();
+}
 
 void registerImageIO() {
   static std::once_flag once;
@@ -47,6 +55,11 @@ void registerImageIO() {
 namespace {
 
 using IOComponent = itk::IOComponentEnum;
+
+// " (the image library says: TEXT)", or "" without text.
+std::string inParentheses(const std::string& text) {
+  return text.empty() ? "" : " (the image library says: " + text + ")";
+}
 
 // Opens the header and checks what every image input needs: exists, readable, 3-D, scalar,
 // non-empty. Returns the IO object (its component type decides label/scalar handling).
@@ -79,15 +92,20 @@ void refuseOversizedImage(const itk::ImageIOBase& io, const std::filesystem::pat
 itk::ImageIOBase::Pointer inspect(const std::filesystem::path& path) {
   detail::registerImageIO();
   requireInputFile(path, "image");
+  const auto teem = detail::nrrdLock(path);
+  LibraryMessages library;
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
   if (!io)
-    throw InputError("cannot read image (unknown format or corrupt header): " + path.string());
+    throw InputError("cannot read image (unknown format or corrupt header): " + path.string() +
+                     inParentheses(library.take()));
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {
-    throw InputError("cannot read image header of " + path.string() + ": " + e.GetDescription());
+    throw InputError("cannot read image header of " + path.string() + ": " + detail::itkReason(e) +
+                     inParentheses(library.take()));
   }
+  library.take();
   if (io->GetNumberOfDimensions() != 3)
     throw InputError(path.string() + ": expected a 3-D image, found " +
                      std::to_string(io->GetNumberOfDimensions()) + "-D");
@@ -137,7 +155,14 @@ NiftiLayout niftiLayout(gzFile f) {
   };
   const bool v1 = size == 348;
   L.datatype = get(v1 ? 70 : 12, std::int16_t{});
+  // Bytes per voxel from the datatype, as niftilib takes it (bitpix, which may disagree, only
+  // for a datatype it does not know; ITK refuses those).
+  static const std::pair<int, int> sizes[] = {{2, 1}, {256, 1}, {4, 2}, {512, 2}, {8, 4}, {768, 4}, {16, 4},
+                                              {2304, 4}, {128, 3}, {64, 8}, {1024, 8}, {1280, 8}, {32, 8},
+                                              {1536, 16}, {1792, 16}, {2048, 32}};
   L.bytes = get(v1 ? 72 : 14, std::int16_t{}) / 8;  // bitpix
+  for (const auto& [type, bytes] : sizes)
+    if (type == L.datatype) L.bytes = bytes;
   const long long rank = v1 ? get(40, std::int16_t{}) : get(16, std::int64_t{});
   L.count = 1;
   for (long long a = 1; a <= std::min(rank, 7LL); ++a) {
@@ -145,7 +170,13 @@ NiftiLayout niftiLayout(gzFile f) {
     if (n <= 0 || L.count > (1LL << 50) / n) return L;  // empty or absurd: ITK refuses it
     L.count *= n;
   }
-  L.offset = v1 ? static_cast<long long>(get(108, float{})) : get(168, std::int64_t{});
+  if (v1) {  // vox_offset is a float in NIfTI-1: NaN or beyond 2^50 cannot be a file position
+    const float offset = get(108, float{});
+    if (!(offset >= 0.0f && offset < 0x1p50f)) return L;
+    L.offset = static_cast<long long>(offset);
+  } else {
+    L.offset = get(168, std::int64_t{});
+  }
   L.ok = L.bytes > 0 && L.offset >= size;
   return L;
 }
@@ -380,11 +411,13 @@ Image<T> readAs(const std::filesystem::path& path) {
   using ItkImage = itk::Image<T, 3>;
   auto reader = itk::ImageFileReader<ItkImage>::New();
   reader->SetFileName(path.string());
+  const auto teem = detail::nrrdLock(path);
+  LibraryMessages library;
   try {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
     throw InputError("cannot read image data of " + path.string() + " (truncated or corrupt?): " +
-                     e.GetDescription());
+                     detail::itkReason(e) + inParentheses(library.take()));
   }
   return detail::fromItk<T>(reader->GetOutput());
 }
@@ -415,11 +448,13 @@ Image<T> readNative(itk::ImageIOBase& io, const std::filesystem::path& path) {
   for (unsigned a = 0; a < 3; ++a) region.SetSize(a, static_cast<itk::SizeValueType>(img.geometry.size[a]));
   io.SetIORegion(region);
   img.data.resize(img.geometry.voxelCount());
+  const auto teem = detail::nrrdLock(path);
+  LibraryMessages library;
   try {
     io.Read(img.data.data());
   } catch (const itk::ExceptionObject& e) {
     throw InputError("cannot read image data of " + path.string() + " (truncated or corrupt?): " +
-                     e.GetDescription());
+                     detail::itkReason(e) + inParentheses(library.take()));
   }
   return img;
 }
@@ -435,10 +470,11 @@ void writeAs(const Image<T>& img, const std::filesystem::path& path) {
     writer->SetFileName(tmp.string());
     writer->SetInput(itkImg);
     writer->SetUseCompression(true);
+    const auto teem = detail::nrrdLock(path);
     try {
       writer->Update();
     } catch (const itk::ExceptionObject& e) {
-      throw OutputError("cannot write image " + path.string() + ": " + e.GetDescription());
+      throw OutputError("cannot write image " + path.string() + ": " + detail::itkReason(e));
     }
   });
 }

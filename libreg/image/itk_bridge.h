@@ -1,8 +1,10 @@
 #pragma once
 // Internal to the image layer: conversions between plain images and ITK images.
 #include <itkImage.h>
+#include <itkMacro.h>
 
 #include <filesystem>
+#include <mutex>
 #include <string>
 
 #include "core/image_grid.h"
@@ -11,6 +13,25 @@ namespace brainshift::detail {
 
 /// Registers the NRRD, NIfTI and MetaImage IO factories once.
 void registerImageIO();
+
+/// Held (for a .nrrd/.nhdr path; unlocked otherwise) around every ITK read and write of a
+/// NRRD file: teem, ITK's NRRD library, keeps its error messages (biff) in process-wide,
+/// unsynchronised state, so two NRRD reads or writes that fail at once — concurrent writers
+/// on a full disk — corrupted the heap ("double free or corruption").
+std::unique_lock<std::mutex> nrrdLock(const std::filesystem::path& path);
+
+/// An ITK exception's description without ITK's "ITK ERROR: NiftiImageIO(0x55d0…): " prefix
+/// (an object address, different on every run, that tells a user nothing).
+inline std::string itkReason(const itk::ExceptionObject& e) {
+  std::string d = e.GetDescription();
+  const std::string tag = "ITK ERROR: ";
+  if (d.rfind(tag, 0) == 0) {
+    const std::size_t close = d.find("): ", tag.size());
+    const std::size_t open = d.find("(0x", tag.size());
+    d = open != std::string::npos && close != std::string::npos && open < close ? d.substr(close + 3) : d.substr(tag.size());
+  }
+  return d;
+}
 
 /// Copies `g` onto an ITK image (regions, spacing, origin, direction); does not allocate.
 template <class ItkImage>

@@ -84,10 +84,11 @@ void writeSegmentation(const LabelImage& labels, const std::vector<SegmentInfo>&
     writer->SetFileName(tmp.string());
     writer->SetInput(img);
     writer->SetUseCompression(true);
+    const auto teem = detail::nrrdLock(path);
     try {
       writer->Update();
     } catch (const itk::ExceptionObject& e) {
-      throw OutputError("cannot write segmentation " + path.string() + ": " + e.GetDescription());
+      throw OutputError("cannot write segmentation " + path.string() + ": " + detail::itkReason(e));
     }
   });
 }

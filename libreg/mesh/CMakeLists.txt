@@ -8,6 +8,7 @@ add_library(reg_mesh STATIC
   tet_count_estimate.cpp
   harmonic_fill.cpp
   label_surface.cpp
+  legacy_vtk_reader.cpp
   surface_io.cpp
   surface_mesher.cpp
   mesh_quality.cpp

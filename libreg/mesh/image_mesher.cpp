@@ -108,7 +108,8 @@ void refuseHugeMeshes(const LabelImage& labels, const std::set<Label>& keep, con
   std::ostringstream m;
   m.precision(3);
   m << culprit << ": cell size " << e.largestPartSizeMm << " mm predicts about " << e.tets
-    << " tets, above the limit of " << opt.maxPredictedTets << ": use a larger size";
+    << " tets, above the limit of " << opt.maxPredictedTets << ": use a larger size (or raise the limit with "
+    << opt.names.maxTets << " if this machine has the memory and time)";
   throw InputError(m.str());
 }
 

@@ -35,7 +35,8 @@ struct ImageMeshOptions {
   /// it gives up, and the mesh's smallest angle (MeshQuality::minDihedralDeg) stays below it.
   double sliverBoundDeg = 7.0;
   /// Refuse (InputError) when estimateTetCount (tet_count_estimate.h) predicts more tets than
-  /// this, before CGAL runs (for hours, out of memory). A whole brain at 1 mm predicts about 1e7.
+  /// this, before CGAL runs (for hours, out of memory). A whole brain at 1 mm predicts about 1e7;
+  /// the default suits 24 GiB of memory (a user with more raises it: names.maxTets).
   double maxPredictedTets = 2e7;
   /// How error messages name the options (the caller's flag or scene key).
   struct Names {
@@ -43,6 +44,7 @@ struct ImageMeshOptions {
     std::string labelSize = "--label-size"; ///< labelSizeMm
     std::string labels = "--labels";        ///< labels
     std::string refine = "refine";          ///< refine
+    std::string maxTets = "--max-tets";     ///< maxPredictedTets
   } names;
 };
 

@@ -6,7 +6,7 @@
 #include <vtkNew.h>
 #include <vtkObject.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataReader.h>
+#include <vtkPoints.h>
 #include <vtkSTLReader.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
@@ -26,17 +26,32 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "mesh/legacy_vtk_reader.h"
 
 namespace brainshift {
 namespace {
 
-// Legacy .vtk files written by Slicer carry "SPACE=RAS|LPS" in their header (2nd) line.
-bool legacyHeaderSaysRas(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::getline(in, line);
-  return line.find("SPACE=RAS") != std::string::npos;
+// A vtkPolyData of what a legacy .vtk file holds (parsed by readLegacyVtkPolyData, not VTK).
+vtkSmartPointer<vtkPolyData> toPolyData(const LegacyPolyData& legacy) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(legacy.points.size() / 3));
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+    points->SetPoint(i, &legacy.points[3 * static_cast<std::size_t>(i)]);
+  pd->SetPoints(points);
+  auto cells = [](const std::vector<std::vector<std::int64_t>>& list) {
+    vtkNew<vtkCellArray> a;
+    std::vector<vtkIdType> ids;
+    for (const auto& cell : list) {
+      ids.assign(cell.begin(), cell.end());
+      a->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+    }
+    return vtkSmartPointer<vtkCellArray>(a);
+  };
+  pd->SetPolys(cells(legacy.polygons));
+  pd->SetStrips(cells(legacy.strips));
+  return pd;
 }
 
 // Refuses an STL file that is cut short, which vtkSTLReader reads as part of a surface
@@ -117,12 +132,9 @@ TriangleSurface readSurface(const std::filesystem::path& path, SurfaceSpace spac
     if (auto* s = vtkStringArray::SafeDownCast(pd->GetFieldData()->GetAbstractArray("SPACE")))
       ras = s->GetNumberOfValues() > 0 && s->GetValue(0) == "RAS";
   } else if (ext == ".vtk") {
-    vtkNew<vtkPolyDataReader> r;
-    r->SetFileName(path.c_str());
-    if (!r->IsFilePolyData()) throw InputError("not a legacy VTK polydata surface: " + path.string());
-    r->Update();
-    pd = r->GetOutput();
-    ras = legacyHeaderSaysRas(path);
+    const LegacyPolyData legacy = readLegacyVtkPolyData(path);
+    pd = toPolyData(legacy);
+    ras = legacy.title.find("SPACE=RAS") != std::string::npos;  // Slicer's tag on the title line
   } else if (ext == ".stl") {
     checkStlComplete(path);
     vtkNew<vtkSTLReader> r;

@@ -258,4 +258,52 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
   return out;
 }
 
+namespace {
+
+// The physical (LPS) box of the voxels of `brainLabels` (voxel corners); empty without any.
+Eigen::AlignedBox3d brainBox(const LabelImage& labels, const std::vector<Label>& brainLabels) {
+  std::vector<bool> brain(65536, false);
+  for (Label l : brainLabels) brain[l] = true;
+  const auto& g = labels.geometry;
+  Eigen::AlignedBox3i ijk;
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+        if (brain[labels.data[g.linear(i, j, k)]]) ijk.extend(Eigen::Vector3i(i, j, k));
+  Eigen::AlignedBox3d box;
+  if (ijk.isEmpty()) return box;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1 ? ijk.max().x() + 0.5 : ijk.min().x() - 0.5),
+                                 (c & 2 ? ijk.max().y() + 0.5 : ijk.min().y() - 0.5),
+                                 (c & 4 ? ijk.max().z() + 0.5 : ijk.min().z() - 0.5));
+    box.extend(g.indexToPhysical(corner));
+  }
+  return box;
+}
+
+}  // namespace
+
+void requireEvidenceNearBrain(const IntraopEvidence& ev, const LabelImage& labels, const std::vector<Label>& brainLabels,
+                              const std::string& labelsSource, const EvidenceOptions& opt) {
+  const Eigen::AlignedBox3d brain = brainBox(labels, brainLabels);
+  if (brain.isEmpty()) return;  // requireLabels names the missing labels
+  auto check = [&](const Eigen::Matrix3Xd& points, const std::filesystem::path& file) {
+    if (points.cols() == 0) return;
+    Eigen::AlignedBox3d box;
+    for (Eigen::Index i = 0; i < points.cols(); ++i) box.extend(points.col(i));
+    const double gap = box.exteriorDistance(brain);
+    if (gap > opt.maxProjectionMm)
+      throw InputError(file.string() + ": the evidence lies " + mm(gap) + " mm from the box of the brain's voxels in " +
+                       labelsSource + " (more than the " + mm(opt.maxProjectionMm) +
+                       " mm a node may move onto it): a file of another case or frame, or RAS coordinates read as LPS?");
+  };
+  if (!ev.surface.empty()) check(readSurface(ev.surface).V, ev.surface);
+  if (!ev.preopLandmarks.empty()) {
+    const PointList pre = readPointList(ev.preopLandmarks);
+    Eigen::Matrix3Xd p(3, static_cast<Eigen::Index>(pre.points.size()));
+    for (std::size_t i = 0; i < pre.points.size(); ++i) p.col(static_cast<Eigen::Index>(i)) = pre.points[i].lps;
+    check(p, ev.preopLandmarks);
+  }
+}
+
 }  // namespace brainshift

@@ -81,4 +81,13 @@ struct EvidenceLoads {
 /// brain), a landmark outside the mesh, unpaired landmark lists, two landmarks on one node.
 EvidenceLoads evidenceLoads(const IntraopEvidence& evidence, const TetMesh& mesh, const EvidenceOptions& options = {});
 
+/// Before meshing, from the files alone: the evidence surface's points and the preop
+/// landmarks must come within options.maxProjectionMm of the box of the brain's voxels
+/// (labels `brainLabels` of `labels`), or no node could be driven by them. Throws InputError
+/// naming the evidence file and `labelsSource` with the distance: a file of another case or
+/// frame, or a RAS file read as LPS, is refused in a second instead of after meshing.
+void requireEvidenceNearBrain(const IntraopEvidence& evidence, const LabelImage& labels,
+                              const std::vector<Label>& brainLabels, const std::string& labelsSource,
+                              const EvidenceOptions& options = {});
+
 }  // namespace brainshift

@@ -141,6 +141,7 @@ LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& o
   // Before meshing: a T1 of another case (or another frame) would fail only after it.
   requireOverlap(readImageGeometry(in.preopImage), in.preopImage.string(), labels.geometry, in.preopLabels.string());
   requireLabels(labels, opt.meshLabels, in.preopLabels.string());
+  requireEvidenceNearBrain(in.evidence, labels, opt.meshLabels, in.preopLabels.string(), opt.evidence);
   const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
   for (Label l : opt.voidLabels)
     if (!meshLabelsIn.count(l))
@@ -190,8 +191,10 @@ ImageMeshOptions meshOptions(const IntraopEvidence& ev, const RegistrationOption
   mo.labels = opt.meshLabels;
   mo.labelSizeMm = opt.labelSizeMm;
   mo.refine = opt.refine;
+  mo.maxPredictedTets = opt.maxPredictedTets;
   mo.names = {"--mesh-size-mm (scene model.mesh_size_mm)", "--label-size (scene model.label_size_mm)",
-              "scene model.labels", "--refine-evidence-mm (scene model.refine_evidence_mm, model.refine)"};
+              "scene model.labels", "--refine-evidence-mm (scene model.refine_evidence_mm, model.refine)",
+              "--max-tets (scene model.max_tets)"};
   if (opt.evidenceRefineMm > 0)
     if (const auto ball = evidenceBall(ev, 15.0, opt.evidenceRefineMm)) mo.refine.push_back(*ball);
   return mo;

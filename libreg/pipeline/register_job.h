@@ -47,6 +47,7 @@ struct RegistrationOptions {
   double meshSizeMm = 5.0;                 ///< CGAL cell size, mm
   std::map<Label, double> labelSizeMm;     ///< per-label cell size overriding meshSizeMm, mm
   std::vector<RefinementBall> refine;      ///< LPS balls meshed finer (local refinement)
+  double maxPredictedTets = 2e7;           ///< refuse meshing when more tets are predicted (ImageMeshOptions::maxPredictedTets)
   double evidenceRefineMm = 0;             ///< > 0: cell size within the ball around the evidence (surface or landmarks) plus 15 mm, mm
   TetFormulation element = TetFormulation::NodalAveragedPressure;  ///< element (Linear locks near ν = 0.5; Quadratic is the 10-node reference)
   RegistrationSolver solver = RegistrationSolver::DynamicRelaxation;  ///< solver

@@ -94,6 +94,8 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     if (!(o.evidence.smoothingMm >= 0)) m.fail("evidence_smoothing_mm", "must be ≥ 0 (0: no smoothing)");
     o.labelSizeMm = parseLabelSizes(m, "label_size_mm");
     o.refine = parseRefinement(m, "refine");
+    o.maxPredictedTets = m.number("max_tets", o.maxPredictedTets);
+    if (!(o.maxPredictedTets >= 1)) m.fail("max_tets", "must be ≥ 1");
     o.evidenceRefineMm = m.number("refine_evidence_mm", 0.0);
     if (!(o.evidenceRefineMm >= 0)) m.fail("refine_evidence_mm", "must be ≥ 0 (0: no refinement)");
     const std::string element = m.string("element", "averaged-pressure");

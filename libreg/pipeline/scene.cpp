@@ -283,7 +283,10 @@ Scene parseScene(const std::string& text, const fs::path& source) {
       }
     m.labelSizeMm = parseLabelSizes(mesh, "label_size_mm");
     m.refine = parseRefinement(mesh, "refine");
-    m.names = {mesh.path("size_mm"), mesh.path("label_size_mm"), mesh.path("labels"), mesh.path("refine")};
+    m.maxPredictedTets = mesh.number("max_tets", m.maxPredictedTets);
+    if (!(m.maxPredictedTets >= 1)) mesh.fail("max_tets", "must be ≥ 1");
+    m.names = {mesh.path("size_mm"), mesh.path("label_size_mm"), mesh.path("labels"), mesh.path("refine"),
+               mesh.path("max_tets")};
   }
   mesh.done();
 

@@ -9,7 +9,13 @@
 #include <itkRGBPixel.h>
 #include <itkResampleImageFilter.h>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -190,17 +196,35 @@ Rgb colourMap(double t) {
   return out;
 }
 
+// ITK 5.2's PNG writer frees a buffer twice when a write fails (a full disk: "double free or
+// corruption", an abort, seen with concurrent outputs filling a small file system). So the
+// PNG is encoded into an in-memory file (memfd), which no disk can make fail, and its bytes
+// go to the target through a stream whose errors are ours to report.
 void writePng(const Canvas* canvas, const std::filesystem::path& png) {
+  const int fd = ::memfd_create("brainshift-figure", MFD_CLOEXEC);
+  if (fd < 0) throw OutputError("cannot write figure " + png.string() + ": no in-memory file: " + std::strerror(errno));
+  struct Close {
+    int fd;
+    ~Close() { ::close(fd); }
+  } closeAtExit{fd};
+  auto writer = itk::ImageFileWriter<Canvas>::New();
+  writer->SetImageIO(itk::PNGImageIO::New());
+  writer->SetInput(canvas);
+  writer->SetFileName("/proc/self/fd/" + std::to_string(fd));
+  try {
+    writer->Update();
+  } catch (const itk::ExceptionObject& e) {
+    throw OutputError("cannot write figure " + png.string() + ": " + detail::itkReason(e));
+  }
+  std::string bytes;
+  char buffer[65536];
+  ssize_t n;
+  for (off_t at = 0; (n = ::pread(fd, buffer, sizeof buffer, at)) > 0; at += n) bytes.append(buffer, std::size_t(n));
   writeAtomically(png, [&](const std::filesystem::path& tmp) {
-    auto writer = itk::ImageFileWriter<Canvas>::New();
-    writer->SetImageIO(itk::PNGImageIO::New());
-    writer->SetInput(canvas);
-    writer->SetFileName(tmp.string());
-    try {
-      writer->Update();
-    } catch (const itk::ExceptionObject& e) {
-      throw OutputError("cannot write figure " + png.string() + ": " + e.GetDescription());
-    }
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) throw OutputError(png.string() + ": write failed (disk full?)");
   });
 }
 

@@ -65,7 +65,7 @@ DisplacementImage readH5(const std::filesystem::path& path) {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
     // ITK's message lists the IO classes it tried; its first line says what went wrong.
-    const std::string what = e.GetDescription();
+    const std::string what = detail::itkReason(e);
     const bool noIO = what.find("Could not create Transform IO object") != std::string::npos;
     throw InputError("cannot read transform file " + path.string() + ": " +
                      (noIO ? std::string("not a readable HDF5 transform file (truncated or corrupt?)")
@@ -93,25 +93,28 @@ DisplacementImage readH5(const std::filesystem::path& path) {
 
 DisplacementImage readImage(const std::filesystem::path& path) {
   detail::registerImageIO();
+  auto header = detail::nrrdLock(path);
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
   if (!io) throw InputError("cannot read displacement field (unknown format or corrupt header): " + path.string());
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {
-    throw InputError("cannot read displacement field header of " + path.string() + ": " + e.GetDescription());
+    throw InputError("cannot read displacement field header of " + path.string() + ": " + detail::itkReason(e));
   }
   if (io->GetNumberOfDimensions() != 3 || io->GetNumberOfComponents() != 3)
     throw InputError(path.string() + ": expected a 3-D image with 3 components per voxel, found " +
                      std::to_string(io->GetNumberOfDimensions()) + "-D with " +
                      std::to_string(io->GetNumberOfComponents()) + " components");
+  if (header.owns_lock()) header.unlock();
   auto reader = itk::ImageFileReader<detail::ItkVectorImage<float>>::New();
   reader->SetFileName(path.string());
+  const auto teem = detail::nrrdLock(path);
   try {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
     throw InputError("cannot read displacement field data of " + path.string() + " (truncated or corrupt?): " +
-                     e.GetDescription());
+                     detail::itkReason(e));
   }
   return detail::fromItkField<float>(reader->GetOutput());
 }
@@ -131,7 +134,7 @@ void writeDisplacementFieldH5(const DisplacementImage& field, const std::filesys
     try {
       writer->Update();
     } catch (const itk::ExceptionObject& e) {
-      throw OutputError("cannot write displacement field " + path.string() + ": " + e.GetDescription());
+      throw OutputError("cannot write displacement field " + path.string() + ": " + detail::itkReason(e));
     }
   });
 }
@@ -152,10 +155,11 @@ void writeDisplacementFieldNrrd(const DisplacementImage& field, const std::files
     writer->SetFileName(tmp.string());
     writer->SetInput(image);
     writer->SetUseCompression(true);
+    const auto teem = detail::nrrdLock(path);
     try {
       writer->Update();
     } catch (const itk::ExceptionObject& e) {
-      throw OutputError("cannot write displacement field " + path.string() + ": " + e.GetDescription());
+      throw OutputError("cannot write displacement field " + path.string() + ": " + detail::itkReason(e));
     }
   });
 }

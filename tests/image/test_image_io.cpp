@@ -176,6 +176,33 @@ TEST(ImageInput, NiftiCutMidDataIsRefusedWithExpectedAndFoundSizes) {
   expectInputError([&] { readScalarImage(t1); }, t1, "truncated");
 }
 
+// The voxel size comes from the datatype, as niftilib takes it: a header whose bitpix says 0
+// must not escape the size check (tests/fuzz found one that read 4.6 M voxels from 483 bytes).
+TEST(ImageInput, NiftiWithZeroBitpixIsStillCheckedAgainstTheFileSize) {
+  const fs::path lab = scratch("labels.nii");
+  writeLabelImage(ramp<Label>(obliqueGeometry()), lab);
+  std::string bytes = slurp(lab);
+  bytes[72] = bytes[73] = 0;  // bitpix
+  bytes.resize(bytes.size() - 10);
+  spit(lab, bytes);
+  expectInputError([&] { readLabelImage(lab); }, lab, "truncated");
+}
+
+// The NIfTI library under ITK prints "** ERROR ..." lines for a header it refuses; the user
+// sees one message naming the file, with the library's reason inside it, and nothing before.
+TEST(ImageInput, BadNiftiHeaderIsOneMessageWithoutTheLibrarysOwnLines) {
+  const fs::path lab = scratch("labels.nii");
+  writeLabelImage(ramp<Label>(obliqueGeometry()), lab);
+  std::string bytes = slurp(lab);
+  bytes[70] = 0x7f;  // datatype (int16 at byte 70): no NIfTI type
+  bytes[71] = 0x00;
+  spit(lab, bytes);
+  ::testing::internal::CaptureStderr();
+  expectInputError([&] { readLabelImage(lab); }, lab, "bad datatype");
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(printed.find("** ERROR"), std::string::npos) << printed;
+}
+
 TEST(ImageInput, TruncatedOrCorruptNiftiGzIsRefused) {
   const LabelImage labels = noise();
   const fs::path good = scratch("labels.nii.gz");

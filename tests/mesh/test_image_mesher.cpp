@@ -168,6 +168,7 @@ TEST(ImageMesher, SizesPredictingTooManyTetsAreRefusedNamingTheOption) {
   std::string m = refusal(o);
   EXPECT_NE(m.find("--size-mm: cell size 0.01 mm predicts about"), std::string::npos) << m;
   EXPECT_NE(m.find("above the limit of 2e+07"), std::string::npos) << m;
+  EXPECT_NE(m.find("raise the limit with --max-tets"), std::string::npos) << m;  // the override is named
   o.names.size = "scene.json: mesh.size_mm";
   EXPECT_NE(refusal(o).find("scene.json: mesh.size_mm: cell size"), std::string::npos);
   o.sizeMm = 3;

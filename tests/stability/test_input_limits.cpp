@@ -175,6 +175,9 @@ TEST(InputLimits, RegisterNamesItsOwnOptions) {
   expectExit3(runCli(base + " --mesh-size-mm 0.1"), {"--mesh-size-mm (scene model.mesh_size_mm): cell size 0.1 mm predicts"});
   expectExit3(runCli(base + " --mesh-size-mm 8 --label-size 3:0.001"),
               {"--label-size (scene model.label_size_mm) (label 3): cell size 0.001 mm"});
+  // The limit is the user's: lowered by --max-tets, an ordinary size is refused, naming the flag.
+  expectExit3(runCli(base + " --mesh-size-mm 8 --max-tets 10"),
+              {"above the limit of 10", "raise the limit with --max-tets (scene model.max_tets)"});
   expectExit3(runCli(base + " --mesh-size-mm 8 --tolerance-mm 1e-300"),
               {"--tolerance-mm (scene model.tolerance_mm): 1e-300 mm is below the smallest reachable tolerance"});
   EXPECT_TRUE(filesIn(out).empty());

@@ -102,6 +102,7 @@ void addMeshCommand(CLI::App& app) {
   c->add_option("--out", a->out, "output mesh (.vtu, FieldData SPACE=LPS, cell data label and quality)")->required();
   c->add_option("--size-mm", a->image.sizeMm, "target element size (max circumradius), mm")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--label-size", a->labelSizes, "per-label size LABEL:MM, repeatable (e.g. --label-size 2:2)");
+  c->add_option("--max-tets", a->image.maxPredictedTets, "refuse meshing above this predicted tet count (memory, time)")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--mesh-labels", a->meshLabels, "labels to mesh, comma separated (default: every non-zero label)")->delimiter(',');
   c->add_option("--facet-distance-mm", a->image.facetDistanceMm, "max surface approximation distance, mm (default: 0.15 x smallest size)")->check(CLI::PositiveNumber);
   c->add_flag("--no-optimise", a->noOptimise, "skip sliver perturbation and exudation");

@@ -119,6 +119,7 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--parenchyma", a->parenchyma, "parenchyma material: ogden (E 1200 Pa, alpha -4.7) | bimodular (E 1800/900 Pa) | neo-hookean (E 3000 Pa); nu 0.49")->check(CLI::IsMember({"bimodular", "neo-hookean", "ogden"}))->capture_default_str();
   c->add_option("--void-labels", a->voidLabels, "labels meshed but left out of the mechanics (fluid cavities), e.g. 2");
   c->add_option("--label-size", a->labelSizes, "per-label mesh size LABEL:MM, repeatable (e.g. --label-size 3:2.5 refines the tumour)");
+  c->add_option("--max-tets", a->o.maxPredictedTets, "refuse meshing above this predicted tet count (memory, time)")->check(CLI::PositiveNumber)->capture_default_str();
   c->add_option("--refine-evidence-mm", a->o.evidenceRefineMm, "mesh this fine within 15 mm of the evidence, mm (0: off)")->check(CLI::NonNegativeNumber)->capture_default_str();
   c->add_flag("--no-figures", a->noFigures, "skip the PNG figures");
   c->add_flag("--quiet", a->quiet, "no progress on stderr");

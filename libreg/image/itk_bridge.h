@@ -16,8 +16,8 @@ void registerImageIO();
 
 /// Held (for a .nrrd/.nhdr path; unlocked otherwise) around every ITK read and write of a
 /// NRRD file: teem, ITK's NRRD library, keeps its error messages (biff) in process-wide,
-/// unsynchronised state, so two NRRD reads or writes that fail at once — concurrent writers
-/// on a full disk — corrupted the heap ("double free or corruption").
+/// unsynchronised state (teem is not thread-safe), which two NRRD reads or writes failing at
+/// once — concurrent writers on a full disk, concurrent reads of corrupt inputs — would share.
 std::unique_lock<std::mutex> nrrdLock(const std::filesystem::path& path);
 
 /// An ITK exception's description without ITK's "ITK ERROR: NiftiImageIO(0x55d0…): " prefix

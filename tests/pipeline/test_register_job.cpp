@@ -221,23 +221,29 @@ TEST(RegisterJob, T1AwayFromTheLabelsIsRefusedBeforeMeshing) {
   fs::remove(far);
 }
 
+// A landmark just outside the brain is refused when its node is looked for; one far away
+// (another case's file) already before meshing, from the files alone.
 TEST(RegisterJob, LandmarkOutsideTheBrainIsAnInputErrorNamingIt) {
   const fs::path out = fs::temp_directory_path() / "brainshift_register_far_landmark";
   fs::remove_all(out);
-  PointList pre{"pre", {{"L1", Eigen::Vector3d(0, -17, 200), ""}}}, intra{"intra", {{"L1", Eigen::Vector3d(0, -17, 198), ""}}};
   const fs::path a = out.string() + "_pre.mrk.json", b = out.string() + "_intra.mrk.json";
-  writeMarkupsJson(pre, a);
-  writeMarkupsJson(intra, b);
-  RegistrationInputs in = inputs();
-  in.evidence.preopLandmarks = a;
-  in.evidence.intraopLandmarks = b;
-  try {
-    runRegistration(in, coarse(), out);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("outside the brain"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(a.filename().string()), std::string::npos) << e.what();
-  }
+  auto refusal = [&](double z) -> std::string {
+    writeMarkupsJson({"pre", {{"L1", Eigen::Vector3d(0, -17, z), ""}}}, a);
+    writeMarkupsJson({"intra", {{"L1", Eigen::Vector3d(0, -17, z - 2), ""}}}, b);
+    RegistrationInputs in = inputs();
+    in.evidence.preopLandmarks = a;
+    in.evidence.intraopLandmarks = b;
+    try {
+      runRegistration(in, coarse(), out);
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(a.filename().string()), std::string::npos) << e.what();
+      return e.what();
+    }
+    return "accepted";
+  };
+  const std::string far = refusal(200), near = refusal(95);  // the brain's box ends at z = 85 mm
+  EXPECT_NE(far.find("the evidence lies 115.00 mm from the box of the brain's voxels"), std::string::npos) << far;
+  EXPECT_NE(near.find("outside the brain"), std::string::npos) << near;
 }
 
 TEST(RegistrationScene, UnknownKeysAndMissingFilesAreNamed) {

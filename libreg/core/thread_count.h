@@ -14,4 +14,8 @@ constexpr int kMaxThreads = 256;
 /// `name` (the option or key, e.g. "scene.json: solver.threads").
 int checkedThreadCount(int requested, const std::string& name);
 
+/// The threads a request gets: checkedThreadCount(requested, name), at most the machine's
+/// hardware threads (more only oversubscribe the cores); 0 stays 0 (automatic).
+int usableThreadCount(int requested, const std::string& name);
+
 }  // namespace brainshift

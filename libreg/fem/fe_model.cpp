@@ -51,7 +51,7 @@ FeModel::FeModel(const TetMesh& mesh, const std::vector<RegionMaterial>& regions
   d->regionsIn = regions;
   const int M = mesh.tetCount();
   // Automatic thread count: one per 8000 tets, because small meshes run faster on one thread.
-  d->threads = options.threads > 0 ? checkedThreadCount(options.threads, "FeModelOptions::threads") : std::clamp(M / 8000, 1, omp_get_max_threads());
+  d->threads = options.threads > 0 ? usableThreadCount(options.threads, "FeModelOptions::threads") : std::clamp(M / 8000, 1, omp_get_max_threads());
   if (mesh.labels.size() != M) throw InputError("mesh: labels must have one entry per tet");
   if (M == 0) throw InputError("mesh: no tets");
   std::map<int, int> regionOfLabel;

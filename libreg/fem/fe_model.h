@@ -30,8 +30,8 @@ struct RegionMaterial {
 struct FeModelOptions {
   TetFormulation formulation = TetFormulation::NodalAveragedPressure;  ///< element formulation
   int threads = 0;  ///< OpenMP threads for element loops; 0 = automatic: one per 8000 tets, at least
-                    ///< 1, at most omp_get_max_threads(); above kMaxThreads (core/thread_count.h):
-                    ///< InputError
+                    ///< 1, at most omp_get_max_threads(); more than the hardware threads: clamped to
+                    ///< them; above kMaxThreads (core/thread_count.h): InputError
 };
 
 /// Outcome of an internal-force evaluation.

@@ -61,7 +61,7 @@ SmoothedSurface::SmoothedSurface(const RigidSurface& exact, const Eigen::Vector3
   const Eigen::Array3i nc = (n_ - 1) / C + 1;
   std::vector<double> coarse(static_cast<std::size_t>(nc[0]) * nc[1] * nc[2]);
   auto node = [&](int i, int j, int k) -> Eigen::Vector3d { return origin_ + s_ * Eigen::Vector3d(i, j, k); };
-  const int threads = o.threads > 0 ? checkedThreadCount(o.threads, "SmoothedSurfaceOptions::threads") : omp_get_max_threads();
+  const int threads = o.threads > 0 ? usableThreadCount(o.threads, "SmoothedSurfaceOptions::threads") : omp_get_max_threads();
   const long ncTotal = static_cast<long>(coarse.size());
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
   for (long m = 0; m < ncTotal; ++m) {

@@ -24,7 +24,7 @@ struct SmoothedSurfaceOptions {
   /// mm: |d| is sampled exactly up to this distance from the surface and clamped beyond it
   /// (φ is then exact to the B-spline where |d| < band − 2√3 s); ≥ 4s; ≤ 0: 5s.
   double band = 0;
-  int threads = 0;  ///< sampling threads (0: OpenMP's default; above kMaxThreads: InputError)
+  int threads = 0;  ///< sampling threads (0: OpenMP's default; clamped to the hardware threads; above kMaxThreads: InputError)
 };
 
 /// φ, the tricubic B-spline of the signed distance (positive outside) of `exact`, on a grid

@@ -52,7 +52,7 @@ struct SparseCholesky::Impl {
 };
 
 SparseCholesky::SparseCholesky(int threads) : impl_(std::make_unique<Impl>()) {
-  impl_->threads = threads > 0 ? checkedThreadCount(threads, "NewtonOptions::factorThreads") : threads;
+  impl_->threads = threads > 0 ? usableThreadCount(threads, "NewtonOptions::factorThreads") : threads;
 }
 SparseCholesky::~SparseCholesky() = default;
 

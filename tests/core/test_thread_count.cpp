@@ -2,6 +2,9 @@
 // the option.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <thread>
+
 #include "core/error.h"
 #include "core/thread_count.h"
 
@@ -9,6 +12,14 @@ using namespace brainshift;
 
 TEST(ThreadCount, PassesCountsUpToTheMaximum) {
   for (int n : {0, 1, 2, 3, 64, kMaxThreads}) EXPECT_EQ(checkedThreadCount(n, "threads"), n);
+}
+
+TEST(ThreadCount, UsableCountsAreClampedToTheHardware) {
+  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  EXPECT_EQ(usableThreadCount(0, "threads"), 0);  // automatic stays automatic
+  EXPECT_EQ(usableThreadCount(1, "threads"), 1);
+  EXPECT_EQ(usableThreadCount(kMaxThreads, "threads"), std::min(hardware, kMaxThreads));
+  EXPECT_THROW(usableThreadCount(kMaxThreads + 1, "threads"), InputError);
 }
 
 TEST(ThreadCount, RefusesNegativeAndHugeCountsNamingTheOption) {

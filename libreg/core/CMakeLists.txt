@@ -2,6 +2,7 @@ add_library(reg_core STATIC
   atomic_write.cpp
   available_memory.cpp
   input_file.cpp
+  memory_file.cpp
   image_geometry_check.cpp
   morton.cpp
   node_selection.cpp

@@ -9,13 +9,7 @@
 #include <itkRGBPixel.h>
 #include <itkResampleImageFilter.h>
 
-#include <sys/mman.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -23,6 +17,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/memory_file.h"
 #include "image/itk_bridge.h"
 
 namespace brainshift {
@@ -196,36 +191,21 @@ Rgb colourMap(double t) {
   return out;
 }
 
-// ITK 5.2's PNG writer frees a buffer twice when a write fails (a full disk: "double free or
-// corruption", an abort, seen with concurrent outputs filling a small file system). So the
-// PNG is encoded into an in-memory file (memfd), which no disk can make fail, and its bytes
-// go to the target through a stream whose errors are ours to report.
+// Through memory (core/memory_file.h): ITK's PNG writer frees a buffer twice when a write
+// fails on a full disk.
 void writePng(const Canvas* canvas, const std::filesystem::path& png) {
-  const int fd = ::memfd_create("brainshift-figure", MFD_CLOEXEC);
-  if (fd < 0) throw OutputError("cannot write figure " + png.string() + ": no in-memory file: " + std::strerror(errno));
-  struct Close {
-    int fd;
-    ~Close() { ::close(fd); }
-  } closeAtExit{fd};
-  auto writer = itk::ImageFileWriter<Canvas>::New();
-  writer->SetImageIO(itk::PNGImageIO::New());
-  writer->SetInput(canvas);
-  writer->SetFileName("/proc/self/fd/" + std::to_string(fd));
-  try {
-    writer->Update();
-  } catch (const itk::ExceptionObject& e) {
-    throw OutputError("cannot write figure " + png.string() + ": " + detail::itkReason(e));
-  }
-  std::string bytes;
-  char buffer[65536];
-  ssize_t n;
-  for (off_t at = 0; (n = ::pread(fd, buffer, sizeof buffer, at)) > 0; at += n) bytes.append(buffer, std::size_t(n));
-  writeAtomically(png, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) throw OutputError(png.string() + ": write failed (disk full?)");
+  const std::string bytes = writeInMemory(png, [&](const std::string& name) {
+    auto writer = itk::ImageFileWriter<Canvas>::New();
+    writer->SetImageIO(itk::PNGImageIO::New());
+    writer->SetInput(canvas);
+    writer->SetFileName(name);
+    try {
+      writer->Update();
+    } catch (const itk::ExceptionObject& e) {
+      throw OutputError("cannot write figure " + png.string() + ": " + detail::itkReason(e));
+    }
   });
+  writeBytesAtomically(png, bytes);
 }
 
 double percentile(std::vector<float> v, double q) {

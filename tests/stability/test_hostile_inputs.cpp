@@ -105,6 +105,16 @@ fs::path labelsAs(const fs::path& dir, const std::string& name) {
   return p;
 }
 
+// The case's labelmap as a detached NRRD header whose space directions are `directions`.
+fs::path labelsWithDirections(const fs::path& dir, const std::string& name, const std::string& directions) {
+  const fs::path p = labelsAs(dir, name);
+  std::string h = slurp(p);
+  const auto at = h.find("space directions:");
+  h.replace(at, h.find('\n', at) - at, "space directions: " + directions);
+  spit(p, h);
+  return p;
+}
+
 // The case's evidence surface as a binary STL.
 std::string binaryStl(const TriangleSurface& s) {
   std::string b(80, ' ');
@@ -215,12 +225,7 @@ std::vector<Case> cases() {
                }, 3, {"token.vtk", "POLYGONS"}});
   // --- inputs that once crashed the process
   v.push_back({crash, "labelmap with spacing (0, 0, 0)", [](const fs::path& d, const fs::path& o) {
-                 const fs::path p = labelsAs(d, "zero.nhdr");
-                 std::string h = slurp(p);
-                 const auto at = h.find("space directions:");
-                 h.replace(at, h.find('\n', at) - at, "space directions: (0,0,0) (0,0,0) (0,0,0)");
-                 spit(p, h);
-                 return registerArgs(o, p.string(), "", "");
+                 return registerArgs(o, labelsWithDirections(d, "zero.nhdr", "(0,0,0) (0,0,0) (0,0,0)").string(), "", "");
                }, 3, {"zero.nhdr"}});
   v.push_back({crash, "solve scene with \"threads\": 100000", [](const fs::path& d, const fs::path& o) {
                  nlohmann::json j = cubeScene(d);
@@ -313,12 +318,7 @@ std::vector<Case> cases() {
                  return registerArgs(o, "", "", (d / "far.vtp").string());
                }, 3, {"far.vtp", "from the box of the brain"}});
   v.push_back({codes, "labelmap with a non-orthogonal direction", [](const fs::path& d, const fs::path& o) {
-                 const fs::path p = labelsAs(d, "skew.nhdr");
-                 std::string h = slurp(p);
-                 const auto at = h.find("space directions:");
-                 h.replace(at, h.find('\n', at) - at, "space directions: (2,0,0) (1,2,0) (0,0,2)");
-                 spit(p, h);
-                 return registerArgs(o, p.string(), "", "");
+                 return registerArgs(o, labelsWithDirections(d, "skew.nhdr", "(2,0,0) (1,2,0) (0,0,2)").string(), "", "");
                }, 3, {"skew.nhdr", "orthonormal"}});
   v.push_back({codes, "--out under a regular file (unwritable), found before any work",
                [](const fs::path& d, const fs::path&) {

@@ -89,9 +89,27 @@ void refuseOversizedImage(const itk::ImageIOBase& io, const std::filesystem::pat
   }
 }
 
+bool isMetaImage(const std::filesystem::path& path);
+
+// Refuses a MetaImage header line without "Key = Value" before ITK reads it: MetaIO's parser
+// (MET_Read) loops forever on such a line (tests/fuzz found "NDims " alone on a line).
+void checkMetaImageHeader(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int n = 1; n <= 1000 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos || line.find_first_not_of(" \t") == eq)
+      throw InputError(path.string() + ": MetaImage header line " + std::to_string(n) + " is not 'Key = Value'");
+    if (line.compare(line.find_first_not_of(" \t"), 15, "ElementDataFile") == 0) return;  // the header's last line
+  }
+}
+
 itk::ImageIOBase::Pointer inspect(const std::filesystem::path& path) {
   detail::registerImageIO();
   requireInputFile(path, "image");
+  if (isMetaImage(path)) checkMetaImageHeader(path);
   const auto teem = detail::nrrdLock(path);
   LibraryMessages library;
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);

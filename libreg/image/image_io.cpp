@@ -430,12 +430,11 @@ Image<T> readAs(const std::filesystem::path& path) {
   auto reader = itk::ImageFileReader<ItkImage>::New();
   reader->SetFileName(path.string());
   const auto teem = detail::nrrdLock(path);
-  LibraryMessages library;
   try {
     reader->Update();
   } catch (const itk::ExceptionObject& e) {
     throw InputError("cannot read image data of " + path.string() + " (truncated or corrupt?): " +
-                     detail::itkReason(e) + inParentheses(library.take()));
+                     detail::itkReason(e));
   }
   return detail::fromItk<T>(reader->GetOutput());
 }
@@ -467,12 +466,11 @@ Image<T> readNative(itk::ImageIOBase& io, const std::filesystem::path& path) {
   io.SetIORegion(region);
   img.data.resize(img.geometry.voxelCount());
   const auto teem = detail::nrrdLock(path);
-  LibraryMessages library;
   try {
     io.Read(img.data.data());
   } catch (const itk::ExceptionObject& e) {
     throw InputError("cannot read image data of " + path.string() + " (truncated or corrupt?): " +
-                     detail::itkReason(e) + inParentheses(library.take()));
+                     detail::itkReason(e));
   }
   return img;
 }

@@ -3,7 +3,9 @@
 // ("** ERROR: nifti_convert_nhdr2nim: bad datatype") for a file they refuse, before ITK's
 // exception, which our InputError reports naming the file. While a LibraryMessages lives,
 // stderr (file descriptor 2) goes to a private temporary file; take() hands the lines to the
-// caller, who puts them into its one message.
+// caller, who puts them into its one message. The redirect is process-wide, so it is held only
+// around header reads (where the libraries refuse a file), never around long voxel reads that
+// run while other threads print progress.
 #include <string>
 
 namespace brainshift {

@@ -1,5 +1,5 @@
-# libFuzzer harnesses for every reader of user files (tools/fuzz builds and runs them; issue
-# reports and tools/fuzz --help say how). Built only with -DBRAINSHIFT_FUZZ=ON and clang: the
+# libFuzzer harnesses for every reader of user files (tools/fuzz builds and runs them; its
+# header says how). Built only with -DBRAINSHIFT_FUZZ=ON and clang: the
 # project's code is instrumented (fuzzer-no-link, ASan, UBSan) by the top-level options, the
 # harness executables add libFuzzer's main. Each harness compiles the reader sources it needs,
 # so that the fuzz build never compiles the CGAL mesher.

@@ -22,13 +22,20 @@ namespace brainshift::fuzz {
 class InputFile {
  public:
   InputFile(const uint8_t* data, size_t size, const std::string& extension) {
-    static const std::filesystem::path dir = [] {
-      const char* tmp = std::getenv("TMPDIR");
-      auto d = std::filesystem::path(tmp ? tmp : "/tmp") / ("brainshift-fuzz-" + std::to_string(::getpid()));
-      std::filesystem::create_directories(d);
-      return d;
-    }();
-    path_ = dir / ("input" + extension);
+    // One directory per process, removed when the fuzzer exits.
+    static const struct Dir {
+      std::filesystem::path path;
+      Dir() {
+        const char* tmp = std::getenv("TMPDIR");
+        path = std::filesystem::path(tmp ? tmp : "/tmp") / ("brainshift-fuzz-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(path);
+      }
+      ~Dir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+      }
+    } dir;
+    path_ = dir.path / ("input" + extension);
     std::ofstream(path_, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
   }
   ~InputFile() {

@@ -130,7 +130,7 @@ std::string binaryStl(const TriangleSurface& s) {
   return b;
 }
 
-// A .vtp (ASCII XML) of a surface; `mutate` may edit the connectivity text.
+// A .vtp (ASCII XML) of a surface, with a reversed copy of every triangle when asked.
 std::string vtp(const TriangleSurface& s, bool withReversedCopy = false) {
   std::ostringstream pts, conn, offs;
   pts.precision(17);
@@ -394,12 +394,12 @@ TEST(HostileInputs, EveryCaseGetsItsExitCodeAndOneMessageNamingTheInputAndLeaves
       doc << "| " << cell(row.group) << " | " << cell(row.what) << "<br>`" << cell(row.command) << "` | " << row.exit
           << " | " << cell(row.message) << " | " << cell(row.left) << " |\n";
     doc << "\nThe other defences, not rows of this table:\n\n"
-           "- **Readers under fuzzing.** `tools/fuzz` (run by `tools/test`) feeds libFuzzer-mutated files to\n"
-           "  the image (NRRD, NIfTI, MetaImage), surface (.vtp, .vtk, .stl), point-list (.mrk.json,\n"
-           "  .fcsv) and scene readers, built with ASan and UBSan; a crash, leak, UB report, timeout or\n"
-           "  allocation above 2 GiB fails it. Inputs that once broke a reader are replayed from\n"
-           "  tests/fuzz/regressions/ on every run; leaks inside ITK and VTK, which the project cannot\n"
-           "  free, are listed with their reason in tests/fuzz/lsan.supp.\n"
+           "- **Readers under fuzzing.** `tools/fuzz` feeds libFuzzer-mutated files to the image (NRRD,\n"
+           "  NIfTI, MetaImage), surface (.vtp, .vtk, .stl), point-list (.mrk.json, .fcsv) and scene\n"
+           "  readers, built with ASan and UBSan; a crash, leak, UB report, timeout or allocation above\n"
+           "  2 GiB fails it. `tools/test` runs `tools/fuzz --replay`: the seeds and the inputs that once\n"
+           "  broke a reader (tests/fuzz/regressions/), once each. Leaks inside ITK and VTK, which the\n"
+           "  project cannot free, are listed with their reason in tests/fuzz/lsan.supp.\n"
            "- **Killed runs.** `OutputStaging.KilledRunsLeaveOneCompleteSet` kills jobs with SIGKILL at\n"
            "  100 random moments, the commit included, and checks that --out holds the complete old set\n"
            "  or the complete new one, never a mix, and that the next run removes the killed runs'\n"

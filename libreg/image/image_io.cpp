@@ -190,12 +190,16 @@ NiftiLayout niftiLayout(gzFile f) {
   }
   if (v1) {  // vox_offset is a float in NIfTI-1: NaN or beyond 2^50 cannot be a file position
     const float offset = get(108, float{});
-    if (!(offset >= 0.0f && offset < 0x1p50f)) return L;
-    L.offset = static_cast<long long>(offset);
+    if (!(offset < 0x1p50f)) return L;
+    L.offset = offset > 0 ? static_cast<long long>(offset) : 0;
   } else {
     L.offset = get(168, std::int64_t{});
   }
-  L.ok = L.bytes > 0 && L.offset >= size;
+  // An offset inside the header (negative, 0, NaN-free but too small) is read by niftilib from
+  // the header's end: the voxels cannot start before it, so that is the least the file needs
+  // (tests/fuzz: a negative vox_offset escaped the size check and ITK allocated 4.4 GB).
+  L.offset = std::max<long long>(L.offset, size);
+  L.ok = L.bytes > 0;
   return L;
 }
 

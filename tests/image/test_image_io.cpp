@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -184,6 +185,12 @@ TEST(ImageInput, NiftiWithZeroBitpixIsStillCheckedAgainstTheFileSize) {
   std::string bytes = slurp(lab);
   bytes[72] = bytes[73] = 0;  // bitpix
   bytes.resize(bytes.size() - 10);
+  spit(lab, bytes);
+  expectInputError([&] { readLabelImage(lab); }, lab, "truncated");
+  // Nor one whose vox_offset lies inside the header (a negative float here): the voxels start
+  // at the header's end at the earliest.
+  const float negative = -1e-10f;
+  std::memcpy(&bytes[108], &negative, 4);
   spit(lab, bytes);
   expectInputError([&] { readLabelImage(lab); }, lab, "truncated");
 }

@@ -91,8 +91,9 @@ void refuseOversizedImage(const itk::ImageIOBase& io, const std::filesystem::pat
 
 bool isMetaImage(const std::filesystem::path& path);
 
-// Refuses a MetaImage header line without "Key = Value" before ITK reads it: MetaIO's parser
-// (MET_Read) loops forever on such a line (tests/fuzz found "NDims " alone on a line).
+// Refuses, before ITK reads it, a MetaImage header that MetaIO's parser (MET_Read) loops
+// forever on (both found by tests/fuzz): a line without "Key = Value" ("NDims " alone), and an
+// NDims that is not a small positive whole number (its arrays are read NDims values long).
 void checkMetaImageHeader(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -102,7 +103,16 @@ void checkMetaImageHeader(const std::filesystem::path& path) {
     const auto eq = line.find('=');
     if (eq == std::string::npos || line.find_first_not_of(" \t") == eq)
       throw InputError(path.string() + ": MetaImage header line " + std::to_string(n) + " is not 'Key = Value'");
-    if (line.compare(line.find_first_not_of(" \t"), 15, "ElementDataFile") == 0) return;  // the header's last line
+    const std::size_t key = line.find_first_not_of(" \t");
+    if (line.compare(key, 5, "NDims") == 0 && line.find_first_not_of(" \t", key + 5) == eq) {
+      const std::string value = line.substr(eq + 1);
+      char* end = nullptr;
+      const long dims = std::strtol(value.c_str(), &end, 10);
+      if (end == value.c_str() || value.find_first_not_of(" \t", std::size_t(end - value.c_str())) != std::string::npos ||
+          dims < 1 || dims > 16)
+        throw InputError(path.string() + ": MetaImage header line " + std::to_string(n) + ": NDims must be 1..16");
+    }
+    if (line.compare(key, 15, "ElementDataFile") == 0) return;  // the header's last line
   }
 }
 

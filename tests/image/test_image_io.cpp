@@ -261,6 +261,23 @@ TEST(ImageInput, GzipNrrdWithFlippedOrMissingBytesIsRefused) {
   EXPECT_EQ(readLabelImage(good).data, labels.data);
 }
 
+// MetaIO's header parser loops forever on these (tests/fuzz): refused before ITK reads them.
+TEST(ImageInput, MetaImageHeadersThatHangMetaIOAreRefused) {
+  const LabelImage labels = noise();
+  const fs::path good = scratch("labels.mha"), bare = scratch("bare.mha"), negative = scratch("negative.mha");
+  writeLabelImage(labels, good);
+  const std::string bytes = slurp(good);
+  const auto at = bytes.find("NDims = 3");
+  ASSERT_NE(at, std::string::npos);
+  std::string b = bytes;
+  spit(bare, b.replace(at, 9, "NDims    "));
+  b = bytes;
+  spit(negative, b.replace(at, 9, "NDims =-3"));
+  expectInputError([&] { readImageGeometry(bare); }, bare, "is not 'Key = Value'");
+  expectInputError([&] { readImageGeometry(negative); }, negative, "NDims must be 1..16");
+  EXPECT_EQ(readLabelImage(good).data, labels.data);
+}
+
 TEST(ImageInput, CompressedMetaImageWithFlippedOrMissingBytesIsRefused) {
   const LabelImage labels = noise();
   const fs::path good = scratch("labels.mha");

@@ -2,8 +2,9 @@
 // Output through memory, for library writers whose failure paths are unsafe: ITK 5.2's PNG
 // writer frees a buffer twice when a write fails on a full disk. Such a writer writes into an
 // in-memory file (memfd), which no disk can make fail; its bytes then go to the target by a
-// plain write whose errors are ours to report. (Not for HDF5: it resolves the file name with
-// realpath, which an in-memory file's /proc/self/fd name does not survive.)
+// plain write whose errors are ours to report. (HDF5 resolves a file name with realpath, which
+// an in-memory file's /proc/self/fd name does not survive: .h5 files are built with HDF5's
+// own in-memory driver instead, warp/h5_transform_image.h.)
 #include <filesystem>
 #include <functional>
 #include <string>

@@ -8,7 +8,6 @@
 #include <itkImageIOFactory.h>
 #include <itkMetaDataObject.h>
 #include <itkTransformFileReader.h>
-#include <itkTransformFileWriter.h>
 #include <itk_hdf5.h>
 
 #include <algorithm>
@@ -19,7 +18,9 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/memory_file.h"
 #include "image/itk_bridge.h"
+#include "warp/h5_transform_image.h"
 #include "warp/itk_field.h"
 
 namespace brainshift {
@@ -123,20 +124,24 @@ DisplacementImage readImage(const std::filesystem::path& path) {
 
 void writeDisplacementFieldH5(const DisplacementImage& field, const std::filesystem::path& path) {
   checkField(field, path);
+  const std::string ext = lowerExtension(path);
+  if (ext != ".h5" && ext != ".hdf5" && ext != ".hdf")
+    throw OutputError("displacement field " + path.string() + ": expected a .h5 file name");
   registerTransformIO();
+  // ITK defines the parameters (size, origin, spacing, direction; the field's components);
+  // the file is built in memory (h5_transform_image.h) and written by a plain write.
   auto transform = FieldTransform::New();
   transform->SetDisplacementField(detail::toItkField<double>(field));
-  writeFile(path, [&](const std::filesystem::path& tmp) {
-    // A new writer per file: ITK's transform writers keep state between writes.
-    auto writer = itk::TransformFileWriterTemplate<double>::New();
-    writer->SetInput(transform);
-    writer->SetFileName(tmp.string());
-    try {
-      writer->Update();
-    } catch (const itk::ExceptionObject& e) {
-      throw OutputError("cannot write displacement field " + path.string() + ": " + detail::itkReason(e));
-    }
-  });
+  const auto& fixed = transform->GetFixedParameters();
+  const auto& parameters = transform->GetParameters();
+  const std::string bytes =
+      itkTransformH5Image(transform->GetTransformTypeAsString(), fixed.data_block(), fixed.Size(),
+                          parameters.data_block(), parameters.Size(), path.string());
+  try {
+    writeBytesAtomically(path, bytes);
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw OutputError("cannot write displacement field " + path.string() + ": " + e.what());
+  }
 }
 
 void writeDisplacementFieldNrrd(const DisplacementImage& field, const std::filesystem::path& path) {

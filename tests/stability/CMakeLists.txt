@@ -6,6 +6,7 @@ brainshift_test(test_stability LABELS stability
 # Through the jobs and the CLI (writes output directories; meshes the phantom at 8 mm).
 brainshift_test(test_stability_pipeline LABELS stability
   SOURCES test_pipeline_failures.cpp test_phantom_extremes.cpp test_input_limits.cpp test_hostile_inputs.cpp
+    test_disk_full.cpp
   LIBS reg_pipeline reg_phantom_io)
 target_compile_definitions(test_stability_pipeline PRIVATE BRAINSHIFT_BIN="$<TARGET_FILE:brainshift>")
 add_dependencies(test_stability_pipeline brainshift)

@@ -62,5 +62,5 @@ build_fuzz() {
   echo "[setup] building the fuzz harnesses in $dir with $JOBS jobs"
   CC=clang CXX=clang++ cmake -S "$BRAINSHIFT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release \
     -DBRAINSHIFT_FUZZ=ON -DBRAINSHIFT_BUILD_TESTS=OFF
-  cmake --build "$dir" -j "$JOBS" --target fuzz_image_reader fuzz_surface_reader fuzz_markups_reader fuzz_scene
+  cmake --build "$dir" -j "$JOBS" --target fuzz_image_reader fuzz_surface_reader fuzz_markups_reader fuzz_table_reader fuzz_scene
 }

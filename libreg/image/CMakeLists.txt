@@ -2,6 +2,7 @@ add_library(reg_image STATIC
   gzip_check.cpp
   image_io.cpp
   library_messages.cpp
+  label_table.cpp
   labelmap.cpp
   segmentation_io.cpp)
 find_package(ZLIB REQUIRED)  # raw NIfTI voxel check (the NIfTI reader zeroes NaN/Inf), gzip integrity

@@ -3,6 +3,7 @@ add_library(reg_pipeline STATIC
   contact_surface.cpp
   intraop_evidence.cpp
   json_reader.cpp
+  label_roles.cpp
   output_staging.cpp
   register_job.cpp
   register_summary.cpp

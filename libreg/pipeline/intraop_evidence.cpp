@@ -69,7 +69,10 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
 
   if (!ev.brainLabelmap.empty()) {
     const LabelImage L = readLabelImage(ev.brainLabelmap);
-    const TriangleSurface s = labelSurface(L, opt.brainLabels, opt.labelSmoothingMm, ev.brainLabelmap.string());
+    // The brain: the labels asked for, else the meshed ones (the preop's, numbered alike).
+    const std::set<Label> brainLabels =
+        !opt.brainLabels.empty() ? opt.brainLabels : std::set<Label>(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
+    const TriangleSurface s = labelSurface(L, brainLabels, opt.labelSmoothingMm, ev.brainLabelmap.string());
     const std::vector<int> nodes = exteriorNodes(mesh);
     Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(nodes.size()));
     for (std::size_t k = 0; k < nodes.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = mesh.X.col(nodes[k]);
@@ -83,7 +86,7 @@ EvidenceLoads evidenceLoads(const IntraopEvidence& ev, const TetMesh& mesh, cons
       const int i = static_cast<int>(std::lround(ijk.x())), j = static_cast<int>(std::lround(ijk.y())),
                 kk = static_cast<int>(std::lround(ijk.z()));
       if (i < 0 || j < 0 || kk < 0 || i >= g.size[0] || j >= g.size[1] || kk >= g.size[2]) continue;  // not seen
-      if (opt.brainLabels.count(L.data[g.linear(i, j, kk)])) continue;  // still brain there: contact's job
+      if (brainLabels.count(L.data[g.linear(i, j, kk)])) continue;  // still brain there: contact's job
       nodeU.emplace_back(nodes[k], proj[k].closest - P.col(static_cast<Eigen::Index>(k)));
       maxShift = std::max(maxShift, proj[k].distance);
       ++out.labelmapNodes;

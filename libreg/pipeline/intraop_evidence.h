@@ -36,7 +36,7 @@ struct EvidenceOptions {
   SurfaceProjectionMode projection = SurfaceProjectionMode::MeanNormal;  ///< node-to-surface correspondence
   double maxProjectionMm = 25.0;  ///< exterior nodes farther than this from the surface are not driven, mm
   double maxGrazingDeg = 60.0;    ///< MeanNormal: nodes whose outward normal is further than this from ±n̄ are not driven, degrees
-  std::set<Label> brainLabels{1, 2, 3, 4};  ///< brainLabelmap: labels that make up the brain
+  std::set<Label> brainLabels;    ///< brainLabelmap: labels that make up the brain (empty: the mesh's labels)
   double labelGapMm = 1.5;        ///< brainLabelmap: nodes farther than this from the intraop outline, and outside it, are driven, mm
   double labelSmoothingMm = 1.0;  ///< brainLabelmap: σ of the Gaussian smoothing before contouring the outline, mm
   double smoothingMm = 1.5;       ///< σ of the moving-least-squares smoothing of surface and labelmap displacements (movingLeastSquares), mm; 0: none

@@ -1,5 +1,6 @@
 #include "pipeline/register_job.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "fem/contact.h"
 #include "fem/fe_model.h"
 #include "image/image_io.h"
+#include "image/label_table.h"
 #include "image/labelmap.h"
 #include "image/segmentation_io.h"
 #include "mesh/image_mesher.h"
@@ -99,7 +101,9 @@ void checkOptions(const RegistrationInputs& in, const RegistrationOptions& opt) 
   for (const auto& [l, k] : opt.relativeStiffness)
     if (!(k > 0) || !std::isfinite(k))
       throw InputError("relative stiffness of label " + std::to_string(l) +
-                       " (--tumour-stiffness, scene model.relative_stiffness): must be positive and finite");
+                       " (scene model.relative_stiffness): must be positive and finite");
+  if (!(opt.tumourStiffness > 0) || !std::isfinite(opt.tumourStiffness))
+    throw InputError("--tumour-stiffness (scene model.tumour_stiffness): must be positive and finite");
 }
 
 // --- read --------------------------------------------------------------------------------
@@ -123,10 +127,31 @@ struct InputImages {
   const LabelImage* observedLabels() const { return haveIntraopLabels ? &intraopLabels : nullptr; }
 };
 
+// The labels' roles in the model, resolved against the preop labelmap.
+struct ModelLabels {
+  LabelPlan plan;
+  std::set<Label> voids;  // meshed labels left out of the mechanics (voidLabels, and the ventricles with voidVentricles)
+};
+
+ModelLabels resolveModelLabels(const LabelImage& labels, const RegistrationInputs& in, const RegistrationOptions& opt) {
+  ModelLabels m;
+  m.plan = resolveLabelRoles(opt.labelRoles, labelVoxelCounts(labels), readSegmentNames(in.preopLabels), in.preopLabels);
+  const std::vector<Label> meshed = m.plan.meshed();
+  m.voids = opt.voidLabels;
+  if (opt.voidVentricles) m.voids.insert(m.plan.ventricles.begin(), m.plan.ventricles.end());
+  for (Label l : m.voids)
+    if (!std::binary_search(meshed.begin(), meshed.end(), l))
+      throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels of " +
+                       in.preopLabels.string());
+  if (m.voids.size() >= meshed.size()) throw InputError("void labels: every meshed label is a void");
+  return m;
+}
+
 // Starts reading every input (mostly zlib inflate, so concurrently) and returns the preop
-// labelmap, checked against the meshed and void labels; the images arrive in `pending`.
-// Errors are reported labelmap first, then the images (InputImages' wait order).
-LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& opt, PendingImages& pending) {
+// labelmap with its labels' roles; the images arrive in `pending`. Errors are reported
+// labelmap first, then the images (InputImages' wait order).
+LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& opt, PendingImages& pending,
+                      ModelLabels& roles) {
   auto async = [](auto f) { return std::async(std::launch::async, f); };
   const bool haveIntraopLabels = !in.intraopLabels.empty();
   pending.preop = async([&in] { return readScalarImage(in.preopImage); });
@@ -140,13 +165,8 @@ LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& o
   requireUsableGeometry(labels.geometry, in.preopLabels.string());
   // Before meshing: a T1 of another case (or another frame) would fail only after it.
   requireOverlap(readImageGeometry(in.preopImage), in.preopImage.string(), labels.geometry, in.preopLabels.string());
-  requireLabels(labels, opt.meshLabels, in.preopLabels.string());
-  requireEvidenceNearBrain(in.evidence, labels, opt.meshLabels, in.preopLabels.string(), opt.evidence);
-  const std::set<Label> meshLabelsIn(opt.meshLabels.begin(), opt.meshLabels.end());
-  for (Label l : opt.voidLabels)
-    if (!meshLabelsIn.count(l))
-      throw InputError("void labels: label " + std::to_string(l) + " is not among the meshed labels");
-  if (opt.voidLabels.size() >= meshLabelsIn.size()) throw InputError("void labels: every meshed label is a void");
+  roles = resolveModelLabels(labels, in, opt);
+  requireEvidenceNearBrain(in.evidence, labels, roles.plan.meshed(), in.preopLabels.string(), opt.evidence);
   return labels;
 }
 
@@ -185,15 +205,15 @@ std::optional<RefinementBall> evidenceBall(const IntraopEvidence& ev, double mar
 }
 
 // CGAL's sizes and labels: the options', plus the ball around the evidence when asked.
-ImageMeshOptions meshOptions(const IntraopEvidence& ev, const RegistrationOptions& opt) {
+ImageMeshOptions meshOptions(const IntraopEvidence& ev, const RegistrationOptions& opt, const LabelPlan& plan) {
   ImageMeshOptions mo;
   mo.sizeMm = opt.meshSizeMm;
-  mo.labels = opt.meshLabels;
+  mo.labels = plan.meshed();
   mo.labelSizeMm = opt.labelSizeMm;
   mo.refine = opt.refine;
   mo.maxPredictedTets = opt.maxPredictedTets;
   mo.names = {"--mesh-size-mm (scene model.mesh_size_mm)", "--label-size (scene model.label_size_mm)",
-              "scene model.labels", "--refine-evidence-mm (scene model.refine_evidence_mm, model.refine)",
+              "the label roles (--brain-labels, ..., scene model.label_roles)", "--refine-evidence-mm (scene model.refine_evidence_mm, model.refine)",
               "--max-tets (scene model.max_tets)"};
   if (opt.evidenceRefineMm > 0)
     if (const auto ball = evidenceBall(ev, 15.0, opt.evidenceRefineMm)) mo.refine.push_back(*ball);
@@ -202,10 +222,16 @@ ImageMeshOptions meshOptions(const IntraopEvidence& ev, const RegistrationOption
 
 // --- set up the model ----------------------------------------------------------------------
 
-// Exterior nodes of `label` (or of the whole mesh when it has none) within `heightMm`
-// above their lowest point (LPS z is superior).
-std::vector<int> inferiorEndNodes(const TetMesh& mesh, Label label, double heightMm) {
-  NodeSet candidates = nodesOnInterface(mesh, label, 0);
+// Exterior nodes of the `labels` (or of the whole mesh when they have none) within
+// `heightMm` above their lowest point (LPS z is superior).
+std::vector<int> inferiorEndNodes(const TetMesh& mesh, const std::vector<Label>& labels, double heightMm) {
+  NodeSet candidates;
+  for (Label l : labels) {
+    const NodeSet s = nodesOnInterface(mesh, l, 0);
+    candidates.insert(candidates.end(), s.begin(), s.end());
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   if (candidates.empty()) candidates = exteriorNodes(mesh);
   double zMin = INFINITY;
   for (int n : candidates) zMin = std::min(zMin, mesh.X(2, n));
@@ -233,20 +259,18 @@ struct Mechanics {
 
 // The evidence's prescribed displacements and the fixed inferior end; the undriven, unfixed
 // exterior nodes go into `contactNodes` when the skull holds them.
-void holdAndDrive(const TetMesh& mesh, const RegistrationOptions& opt, Mechanics& m, std::vector<int>& contactNodes) {
+void holdAndDrive(const TetMesh& mesh, const RegistrationOptions& opt, const LabelPlan& plan, Mechanics& m,
+                  std::vector<int>& contactNodes) {
   const std::set<int> driven(m.loads.ids.begin(), m.loads.ids.end());
   if (opt.fixedInferiorMm > 0)
-    for (int n : inferiorEndNodes(mesh, opt.fixedLabel, opt.fixedInferiorMm))
+    for (int n : inferiorEndNodes(mesh, plan.fixed, opt.fixedInferiorMm))
       if (!driven.count(n)) m.bc.fixedNodes.push_back(n);
   for (std::size_t k = 0; k < m.loads.ids.size(); ++k)
     m.bc.prescribed.push_back({m.loads.ids[k], m.loads.u.col(static_cast<Eigen::Index>(k)), {true, true, true}});
   m.conditions = m.loads.summary;
   if (opt.fixedInferiorMm > 0) {
-    const bool labelMeshed = (mesh.labels.array() == static_cast<int>(opt.fixedLabel)).any();
     m.conditions.push_back(std::to_string(m.bc.fixedNodes.size()) + " exterior nodes fixed within " +
-                           num(opt.fixedInferiorMm) + " mm of the inferior end of " +
-                           (labelMeshed ? "label " + std::to_string(opt.fixedLabel)
-                                        : "the mesh (label " + std::to_string(opt.fixedLabel) + " is not meshed)"));
+                           num(opt.fixedInferiorMm) + " mm of the inferior end of " + fixedEndName(plan));
   }
   if (!opt.skullContact) return;
   const std::set<int> fixed(m.bc.fixedNodes.begin(), m.bc.fixedNodes.end());
@@ -260,14 +284,14 @@ void holdAndDrive(const TetMesh& mesh, const RegistrationOptions& opt, Mechanics
 }
 
 // Voids: the solid part, with the conditions and contact nodes renumbered into it.
-void splitOffVoids(const TetMesh& mesh, const RegistrationOptions& opt, Mechanics& m, std::vector<int>& contactNodes) {
-  m.voids = !opt.voidLabels.empty();
+void splitOffVoids(const TetMesh& mesh, const std::set<Label>& voids, Mechanics& m, std::vector<int>& contactNodes) {
+  m.voids = !voids.empty();
   if (!m.voids) return;
-  m.part = solidPart(mesh, opt.voidLabels);
+  m.part = solidPart(mesh, voids);
   const int dropped = mapToSolid(m.part, m.bc, contactNodes);
   if (dropped > 0) m.conditions.push_back(std::to_string(dropped) + " driven nodes inside a void left undriven");
   std::string v;
-  for (Label l : opt.voidLabels) v += (v.empty() ? "" : ", ") + std::to_string(l);
+  for (Label l : voids) v += (v.empty() ? "" : ", ") + std::to_string(l);
   m.conditions.push_back("label(s) " + v + " void: " + std::to_string(mesh.nodeCount() - m.part.solid.nodeCount()) +
                          " inner nodes follow the walls by harmonic extension");
 }
@@ -290,19 +314,20 @@ void setUpSkullContact(const TetMesh& mesh, const RegistrationOptions& opt, std:
 }
 
 Mechanics setUpMechanics(const TetMesh& mesh, const IntraopEvidence& ev, const RegistrationOptions& opt,
-                         const StageLog& log) {
+                         const ModelLabels& roles, const StageLog& log) {
   Mechanics m;
   m.loads = evidenceLoads(ev, mesh, opt.evidence);
   for (const auto& s : m.loads.summary) log.say(s);
   std::vector<int> contactNodes;  // whole-mesh ids until the voids are split off
-  holdAndDrive(mesh, opt, m, contactNodes);
-  splitOffVoids(mesh, opt, m, contactNodes);
+  holdAndDrive(mesh, opt, roles.plan, m, contactNodes);
+  splitOffVoids(mesh, roles.voids, m, contactNodes);
   setUpSkullContact(mesh, opt, std::move(contactNodes), m);
   m.meshLabels = std::set<int>(mesh.labels.data(), mesh.labels.data() + mesh.labels.size());
   std::vector<RegionMaterial> regions;
   for (int l : m.meshLabels) {
-    if (opt.voidLabels.count(static_cast<Label>(l))) continue;
-    regions.push_back({l, labelMaterial(opt, static_cast<Label>(l)), 1.0e-3});
+    const Label L = static_cast<Label>(l);
+    if (roles.voids.count(L)) continue;
+    regions.push_back({l, labelMaterial(opt, L, roles.plan.roleOf(L)), 1.0e-3});
   }
   FeModelOptions fo;
   fo.formulation = opt.element;
@@ -407,7 +432,7 @@ void summariseSolution(RegistrationReport& rep, const Eigen::Matrix3Xd& u, const
 
 // The figures through the figure label's predicted COG, over the intraop T1 (else the
 // warped preop T1), with the ventricles' and the figure label's contours.
-void writeFigures(RegistrationReport& rep, const RegistrationOptions& opt, const LabelImage& labels,
+void writeFigures(RegistrationReport& rep, const RegistrationOptions& opt, const LabelPlan& plan, const LabelImage& labels,
                   const InputImages& images, const WarpResult& w, const std::array<fs::path, 3>& files) {
   RegistrationFigures f;
   f.background = images.haveIntraopT1 ? &images.intraopT1 : &w.warped;
@@ -415,8 +440,11 @@ void writeFigures(RegistrationReport& rep, const RegistrationOptions& opt, const
   f.preopLabels = &labels;
   f.predictedLabels = &w.warpedLabels;
   f.intraopLabels = images.observedLabels();
-  f.contourLabels = {Label(2), opt.figureLabel};
-  f.centre = figureCentre(rep.structures, opt.figureLabel, images.grid);
+  const Label figureLabel = opt.figureLabel ? *opt.figureLabel : !plan.tumour.empty() ? plan.tumour.front() : plan.brain.front();
+  f.contourLabels = plan.ventricles;
+  if (std::find(f.contourLabels.begin(), f.contourLabels.end(), figureLabel) == f.contourLabels.end())
+    f.contourLabels.push_back(figureLabel);
+  f.centre = figureCentre(rep.structures, figureLabel, images.grid);
   writeRegistrationFigures(f, files);
   rep.figures.assign(output_names::figures.begin(), output_names::figures.end());
 }
@@ -427,10 +455,12 @@ SolverKind solverKind(RegistrationSolver s) {
   return s == RegistrationSolver::Newton ? SolverKind::Newton : SolverKind::DynamicRelaxation;
 }
 
-Material labelMaterial(const RegistrationOptions& o, Label l) {
+Material labelMaterial(const RegistrationOptions& o, Label l, LabelRole role) {
   if (const auto it = o.materials.find(l); it != o.materials.end()) return it->second;
+  if (role == LabelRole::Ventricles && o.ventricleMaterial) return *o.ventricleMaterial;
   const auto k = o.relativeStiffness.find(l);
-  return k == o.relativeStiffness.end() ? o.parenchyma : scaledStiffness(o.parenchyma, k->second);
+  const double factor = k != o.relativeStiffness.end() ? k->second : role == LabelRole::Tumour ? o.tumourStiffness : 1.0;
+  return factor == 1.0 ? o.parenchyma : scaledStiffness(o.parenchyma, factor);
 }
 
 RegistrationOutcome runRegistration(const RegistrationInputs& in, const RegistrationOptions& opt, const fs::path& outDir) {
@@ -443,18 +473,20 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
 
   log.begin("read");
   PendingImages pending;
-  const LabelImage labels = readInputs(in, opt, pending);
+  ModelLabels roles;
+  const LabelImage labels = readInputs(in, opt, pending, roles);
+  for (const auto& note : roles.plan.notes) log.say(note);
   log.end();
 
   log.begin("mesh");
-  const ImageMeshOptions meshing = meshOptions(in.evidence, opt);
+  const ImageMeshOptions meshing = meshOptions(in.evidence, opt, roles.plan);
   const TetMesh mesh = meshLabelImage(labels, meshing);
   log.end();
   log.say(std::to_string(mesh.nodeCount()) + " nodes, " + std::to_string(mesh.tetCount()) + " tets");
 
   log.begin("setup");
   const InputImages images = awaitImages(pending, in);  // read while CGAL meshed on one core
-  const Mechanics mech = setUpMechanics(mesh, in.evidence, opt, log);
+  const Mechanics mech = setUpMechanics(mesh, in.evidence, opt, roles, log);
   log.end();
 
   log.begin("solve");
@@ -478,7 +510,11 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
 
   // The report is computed while the warp outputs and the meshes are written; "write" is
   // the writing left after it.
-  const std::vector<SegmentInfo> segments = segmentInfos(opt.meshLabels, opt.names);
+  // Every present label gets a named segment; the report's structures are the meshed ones.
+  std::vector<Label> present = roles.plan.meshed();
+  present.insert(present.end(), roles.plan.outside.begin(), roles.plan.outside.end());
+  std::sort(present.begin(), present.end());
+  const std::vector<SegmentInfo> segments = segmentInfos(present, roles.plan.names);
   const fs::path preopVtu = staging.file(output_names::meshPreop), intraopVtu = staging.file(output_names::meshIntraop);
   std::array<fs::path, 3> figureFiles;
   if (opt.figures)
@@ -488,12 +524,16 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   log.begin("report");
   BackgroundWrites writes(w, segments, mesh, deformed, u, preopVtu, intraopVtu, staging);
   rep.caseName = "brainshift registration of " + in.preopImage.filename().string();
-  rep.structures = structureReports(labels, w.warpedLabels, images.observedLabels(), structureSpecs(segments));
-  for (auto& note : fieldOfViewNotes(rep.structures, w.warpedLabels, deformed)) rep.notes.push_back(std::move(note));
+  rep.structures = structureReports(labels, w.warpedLabels, images.observedLabels(),
+                                    structureSpecs(segmentInfos(roles.plan.meshed(), roles.plan.names)));
+  for (const auto& note : roles.plan.notes) rep.notes.push_back(note);
+  for (auto& note : restrictToFieldOfView(rep.structures, w.warpedLabels, w.field, deformed))
+    rep.notes.push_back(std::move(note));
   rep.landmarks = landmarkReport(in.evidence, w.field);
   summariseSolution(rep, u, outcome.solve, mech.loads);
-  rep.modelled = modelledSummary(opt, mech.model->elementCount(), meshing.refine, mech.meshLabels, outcome.solve.iterations);
-  if (opt.figures) writeFigures(rep, opt, labels, images, w, figureFiles);
+  rep.modelled = modelledSummary(opt, roles.plan, roles.voids, mech.model->elementCount(), meshing.refine,
+                                 mech.meshLabels, outcome.solve.iterations);
+  if (opt.figures) writeFigures(rep, opt, roles.plan, labels, images, w, figureFiles);
   log.end();
 
   log.begin("write");

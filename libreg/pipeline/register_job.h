@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -13,8 +14,10 @@
 #include "fem/fe_model.h"
 #include "fem/solve_report.h"
 #include "materials/material.h"
+#include "materials/neo_hookean.h"
 #include "mesh/image_mesher.h"
 #include "pipeline/intraop_evidence.h"
+#include "pipeline/label_roles.h"
 #include "pipeline/solver_run.h"
 #include "report/registration_report.h"
 #include "warp/resample.h"
@@ -52,14 +55,21 @@ struct RegistrationOptions {
   TetFormulation element = TetFormulation::NodalAveragedPressure;  ///< element (Linear locks near ν = 0.5; Quadratic is the 10-node reference)
   RegistrationSolver solver = RegistrationSolver::DynamicRelaxation;  ///< solver
   int threads = 0;                         ///< element-loop threads (0: automatic)
-  std::vector<Label> meshLabels{1, 2, 3, 4};  ///< labels meshed (the brain); others are outside
-  std::map<Label, std::string> names{{1, "parenchyma"}, {2, "ventricles"}, {3, "tumour"}, {4, "brainstem"}};  ///< structure names
-  /// Material per label; labels not listed get `parenchyma` (times `relativeStiffness`).
-  /// Default (DESIGN.md §6 literature values): ventricles soft and compressible.
-  std::map<Label, Material> materials{{2, NeoHookean::fromYoungPoisson(100.0, 0.1)}};
-  /// Labels without a `materials` entry that get the parenchyma's law k× stiffer
-  /// (scaledStiffness): the tumour 3× (DESIGN.md §6), whichever law the parenchyma uses.
-  std::map<Label, double> relativeStiffness{{3, 3.0}};
+  /// Which labels are the brain, tumour, ventricles and fixed end (label_roles.h); every
+  /// label the roles leave out is outside the model.
+  LabelRoleOptions labelRoles;
+  /// Material per label, overriding its role's: a brain or fixed-end label gets `parenchyma`,
+  /// a tumour label `parenchyma` × `tumourStiffness`, a ventricle label `ventricleMaterial`.
+  std::map<Label, Material> materials;
+  /// Per-label stiffness factors on `parenchyma` (scaledStiffness), overriding the tumour's
+  /// `tumourStiffness` for the labels listed.
+  std::map<Label, double> relativeStiffness;
+  /// Tumour labels get the parenchyma's law this many times stiffer (DESIGN.md §6), whichever
+  /// law the parenchyma uses.
+  double tumourStiffness = 3.0;
+  /// Ventricle labels' law (DESIGN.md §6 literature values: soft and compressible);
+  /// nothing: the parenchyma's.
+  std::optional<Material> ventricleMaterial = Material(NeoHookean::fromYoungPoisson(100.0, 0.1));
   /// Material of meshed labels not in `materials`: Ogden, the seed's brain law (E 1200 Pa,
   /// α = −4.7, ν 0.49).
   Material parenchyma = Ogden::fromYoungPoisson(1200.0, -4.7, 0.49);
@@ -67,8 +77,8 @@ struct RegistrationOptions {
   /// voids): their walls move freely, and their inner nodes follow the walls by harmonic
   /// extension so that the warp stays defined inside them.
   std::set<Label> voidLabels;
-  Label fixedLabel = 4;                    ///< label whose inferior end is fixed (brainstem); absent: the mesh's inferior end
-  double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of fixedLabel are fixed, mm; 0: none (the evidence and the skull alone hold the brain)
+  bool voidVentricles = false;             ///< every ventricle label is a void (as if listed in voidLabels)
+  double fixedInferiorMm = 10.0;           ///< exterior nodes within this height of the lowest point of the fixed-end labels (none: of the mesh) are fixed, mm; 0: none (the evidence and the skull alone hold the brain)
   bool skullContact = true;                ///< undriven exterior nodes slide frictionlessly inside the preop brain outline
   /// The outline's form in the contact. Newton needs Smoothed: runRegistration refuses
   /// Newton with Faceted contact (InputError).
@@ -79,7 +89,7 @@ struct RegistrationOptions {
   double toleranceMm = 0.01;               ///< dynamic-relaxation displacement error bound, mm
   EvidenceOptions evidence;                ///< surface projection limits
   Interpolation interpolation = Interpolation::Linear;  ///< T1 resampling
-  Label figureLabel = 3;                   ///< sections of the figures pass through this label's COG (tumour); absent: the brain's
+  std::optional<Label> figureLabel;        ///< sections of the figures pass through this label's COG; nothing: the first tumour label's, else the first brain label's
   bool figures = true;                     ///< write PNG figures
   bool verbose = false;                    ///< progress on stderr
   /// Stage progress for progress bars: (stage, 0) when it starts, fractions in between
@@ -97,9 +107,9 @@ struct RegistrationOutcome {
 /// The pipeline's solver kind of a registration solver (runSolver).
 SolverKind solverKind(RegistrationSolver solver);
 
-/// The material of meshed label `l`: its `materials` entry, else `parenchyma` scaled by its
-/// `relativeStiffness` (1 when absent).
-Material labelMaterial(const RegistrationOptions& o, Label l);
+/// The material of meshed label `l` of role `role`: its `materials` entry, else its role's
+/// (RegistrationOptions::materials).
+Material labelMaterial(const RegistrationOptions& o, Label l, LabelRole role);
 
 /// Runs the whole job into `outDir` (created if missing). Outputs are staged in a hidden
 /// temporary directory and moved into `outDir` only when everything succeeded, so a failure

@@ -48,8 +48,16 @@ nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const
   return j;
 }
 
-std::string modelledSummary(const RegistrationOptions& opt, int tets, const std::vector<RefinementBall>& refine,
-                            const std::set<int>& meshLabels, int iterations) {
+std::string fixedEndName(const LabelPlan& plan) {
+  if (plan.fixed.empty()) return "the mesh (no fixed-end label)";
+  std::string s;
+  for (Label l : plan.fixed) s += (s.empty() ? "" : ", ") + plan.names.at(l) + " (label " + std::to_string(l) + ")";
+  return s;
+}
+
+std::string modelledSummary(const RegistrationOptions& opt, const LabelPlan& plan, const std::set<Label>& voids,
+                            int tets, const std::vector<RefinementBall>& refine, const std::set<int>& meshLabels,
+                            int iterations) {
   std::string m = std::to_string(tets) + " " + elementName(opt.element) + " tets (" + num(opt.meshSizeMm) + " mm";
   for (const auto& [l, sz] : opt.labelSizeMm) m += ", label " + std::to_string(l) + " " + num(sz) + " mm";
   for (const auto& b : refine)
@@ -57,23 +65,26 @@ std::string modelledSummary(const RegistrationOptions& opt, int tets, const std:
          num(b.centreMm.y()) + ", " + num(b.centreMm.z()) + ")";
   m += ") of labels";
   for (int l : meshLabels)
-    if (!opt.voidLabels.count(static_cast<Label>(l))) m += " " + std::to_string(l);
-  m += ", " + describe(opt.parenchyma);
+    if (!voids.count(static_cast<Label>(l))) m += " " + std::to_string(l);
+  m += " (roles from " + plan.source + "), " + describe(opt.parenchyma);
   for (int l : meshLabels) {
     const Label L = static_cast<Label>(l);
-    if (opt.voidLabels.count(L)) continue;
-    if (opt.materials.count(L)) m += "; label " + std::to_string(l) + ": " + describe(opt.materials.at(L));
-    else if (opt.relativeStiffness.count(L) && opt.relativeStiffness.at(L) != 1.0)
-      m += "; label " + std::to_string(l) + ": " + num(opt.relativeStiffness.at(L)) + "x stiffer, " +
-           describe(labelMaterial(opt, L));
+    if (voids.count(L)) continue;
+    const LabelRole role = plan.roleOf(L);
+    const Material mat = labelMaterial(opt, L, role);
+    if (opt.materials.count(L) || (role == LabelRole::Ventricles && opt.ventricleMaterial))
+      m += "; label " + std::to_string(l) + " " + plan.names.at(L) + ": " + describe(mat);
+    else if (const double k = opt.relativeStiffness.count(L) ? opt.relativeStiffness.at(L)
+                              : role == LabelRole::Tumour  ? opt.tumourStiffness
+                                                           : 1.0;
+             k != 1.0)
+      m += "; label " + std::to_string(l) + " " + plan.names.at(L) + ": " + num(k) + "x stiffer, " + describe(mat);
   }
-  for (Label l : opt.voidLabels) m += "; label " + std::to_string(l) + ": void";
+  for (Label l : voids) m += "; label " + std::to_string(l) + " " + plan.names.at(l) + ": void";
   m += std::string(opt.skullContact ? (opt.skullSurface == SkullSurface::Smoothed ? ", frictionless contact with the smoothed skull"
                                                                                    : ", frictionless skull contact")
                                     : "") +
-       (opt.fixedInferiorMm <= 0 ? std::string()
-        : meshLabels.count(static_cast<int>(opt.fixedLabel)) ? ", inferior end of label " + std::to_string(opt.fixedLabel) + " fixed"
-                                                             : std::string(", inferior end of the mesh fixed")) +
+       (opt.fixedInferiorMm <= 0 ? std::string() : ", inferior end of " + fixedEndName(plan) + " fixed") +
        (opt.solver == RegistrationSolver::Newton
             ? "; Newton (" + std::to_string(iterations) + " iterations)"
             : "; dynamic relaxation to " + num(opt.toleranceMm) + " mm (" + std::to_string(iterations) + " steps)");

@@ -25,9 +25,14 @@ std::string describe(const Material& m);
 nlohmann::json solveJson(const SolveReport& s, const EvidenceLoads& loads, const std::vector<std::string>& conditions,
                          int nodes, int tets, const RegistrationOptions& o);
 
-/// The report's "modelled" line: tets, sizes and refinements, labels and their materials,
-/// voids, contact, fixed end, solver with its iterations.
-std::string modelledSummary(const RegistrationOptions& opt, int tets, const std::vector<RefinementBall>& refine,
-                            const std::set<int>& meshLabels, int iterations);
+/// What the fixed end is: "brainstem (label 16)", "brainstem (label 4), spine (label 9)", or
+/// "the mesh (no fixed-end label)".
+std::string fixedEndName(const LabelPlan& plan);
+
+/// The report's "modelled" line: tets, sizes and refinements, labels with their names, roles
+/// and materials, voids, contact, fixed end, solver with its iterations.
+std::string modelledSummary(const RegistrationOptions& opt, const LabelPlan& plan, const std::set<Label>& voids,
+                            int tets, const std::vector<RefinementBall>& refine, const std::set<int>& meshLabels,
+                            int iterations);
 
 }  // namespace brainshift

@@ -13,6 +13,37 @@ namespace brainshift {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// model.label_roles: {"table": NAME or FILE, "brain": [..] | "none", "tumour", "ventricles",
+// "fixed"}; a table file relative to the scene.
+LabelRoleOptions parseLabelRoles(const nlohmann::json& j, const std::string& where, const fs::path& base) {
+  JsonObject r(j, where);
+  LabelRoleOptions o;
+  o.names = {r.path("table"), r.path("brain"), r.path("tumour"), r.path("ventricles"), r.path("fixed")};
+  if (r.has("table")) {
+    o.table = r.string("table");
+    if (builtinLabelTable(o.table).empty() && fs::path(o.table).is_relative()) o.table = (base / o.table).string();
+  }
+  auto list = [&](const char* key, std::optional<std::vector<Label>>& out) {
+    if (!r.has(key)) return;
+    out.emplace();
+    if (r.value(key) == "none") return;
+    for (int l : r.integers(key)) {
+      if (l <= 0 || l > 65535) r.fail(key, "label values are 1..65535 (or \"none\")");
+      out->push_back(static_cast<Label>(l));
+    }
+  };
+  list("brain", o.brain);
+  list("tumour", o.tumour);
+  list("ventricles", o.ventricles);
+  list("fixed", o.fixed);
+  r.done();
+  return o;
+}
+
+}  // namespace
+
 RegistrationScene readRegistrationScene(const fs::path& path) {
   std::ifstream f(path);
   if (!f) throw InputError(path.string() + ": cannot open the registration scene");
@@ -60,21 +91,7 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     JsonObject m(top.value("model"), top.path("model"));
     o.meshSizeMm = m.number("mesh_size_mm", o.meshSizeMm);
     if (!(o.meshSizeMm > 0)) m.fail("mesh_size_mm", "must be > 0");
-    if (m.has("labels")) {
-      o.meshLabels.clear();
-      for (int l : m.integers("labels")) {
-        if (l <= 0 || l > 65535) m.fail("labels", "label values are 1..65535");
-        o.meshLabels.push_back(static_cast<Label>(l));
-      }
-      if (o.meshLabels.empty()) m.fail("labels", "at least one label");
-    }
-    const bool fixedGiven = m.has("fixed_label");
-    const int fixedLabel = m.integer("fixed_label", o.fixedLabel);
-    if (fixedLabel <= 0 || fixedLabel > 65535) m.fail("fixed_label", "label values are 1..65535");
-    o.fixedLabel = static_cast<Label>(fixedLabel);
-    // A label named on purpose must be meshed (the default falls back to the mesh's inferior end).
-    if (fixedGiven && std::find(o.meshLabels.begin(), o.meshLabels.end(), o.fixedLabel) == o.meshLabels.end())
-      m.fail("fixed_label", "label " + std::to_string(fixedLabel) + " is not among the meshed labels (model.labels)");
+    if (m.has("label_roles")) o.labelRoles = parseLabelRoles(m.value("label_roles"), m.path("label_roles"), base);
     o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
     if (!(o.fixedInferiorMm >= 0)) m.fail("fixed_inferior_mm", "must be ≥ 0 (0: nothing fixed)");
     o.skullContact = m.boolean("skull_contact", o.skullContact);
@@ -126,14 +143,28 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
       }
     }
     if (m.has("relative_stiffness")) {
-      // Replaces the default map ({} = none); a label with its own material would ignore it.
+      // Replaces the tumour's factor for the labels listed; a label with its own material
+      // would ignore it.
       o.relativeStiffness = parseLabelSizes(m, "relative_stiffness", "stiffness factor");
       for (const auto& [l, k] : o.relativeStiffness)
         if (o.materials.count(l))
           m.fail("relative_stiffness." + std::to_string(l),
-                 "label " + std::to_string(l) +
-                     " has its own material (model.materials; by default the ventricles, label 2, are neo-Hookean)");
+                 "label " + std::to_string(l) + " has its own material (model.materials)");
     }
+    o.tumourStiffness = m.number("tumour_stiffness", o.tumourStiffness);
+    if (!(o.tumourStiffness > 0)) m.fail("tumour_stiffness", "must be > 0");
+    if (m.has("ventricle_material")) {
+      nlohmann::json vj = m.value("ventricle_material");
+      if (vj == "parenchyma") {
+        o.ventricleMaterial.reset();
+      } else {
+        if (!vj.is_object()) m.fail("ventricle_material", "expected a material object or \"parenchyma\"");
+        if (vj.contains("labels")) m.fail("ventricle_material", "takes no 'labels' (it applies to every ventricle label)");
+        vj["labels"] = {0};
+        o.ventricleMaterial = parseSceneMaterial(vj, m.path("ventricle_material")).material;
+      }
+    }
+    o.voidVentricles = m.boolean("void_ventricles", o.voidVentricles);
     if (m.has("parenchyma")) {
       nlohmann::json pj = m.value("parenchyma");
       if (!pj.is_object()) m.fail("parenchyma", "expected a material object");
@@ -161,9 +192,11 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
   if (top.has("report")) {
     JsonObject r(top.value("report"), top.path("report"));
     o.figures = r.boolean("figures", o.figures);
-    const int figureLabel = r.integer("figure_label", o.figureLabel);
-    if (figureLabel <= 0 || figureLabel > 65535) r.fail("figure_label", "label values are 1..65535");
-    o.figureLabel = static_cast<Label>(figureLabel);
+    if (r.has("figure_label")) {
+      const int figureLabel = r.integer("figure_label", 0);
+      if (figureLabel <= 0 || figureLabel > 65535) r.fail("figure_label", "label values are 1..65535");
+      o.figureLabel = static_cast<Label>(figureLabel);
+    }
     r.done();
   }
   top.done();

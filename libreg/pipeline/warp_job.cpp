@@ -6,6 +6,8 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "mesh/mesh_io.h"
+#include "image/label_table.h"
+#include "pipeline/label_roles.h"
 #include "pipeline/output_names.h"
 #include "warp/displacement_field_io.h"
 
@@ -78,9 +80,10 @@ std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir
   OutputStaging staging(outDir, {output_names::warp.begin(), output_names::warp.end()});  // before the warp
   const WarpResult w = warpStage(mesh, u, grid, image, in.labels.empty() ? nullptr : &labels, in.interpolation);
   std::set<Label> present(labels.data.begin(), labels.data.end());
-  writeWarpOutputs(w, segmentInfos({present.begin(), present.end()}, {{1, "parenchyma"}, {2, "ventricles"},
-                                                                      {3, "tumour"}, {4, "brainstem"}}),
-                   staging);
+  const std::map<Label, std::string> names =
+      in.labels.empty() ? std::map<Label, std::string>{}
+                        : labelNames(in.labelTable, readSegmentNames(in.labels), in.labels.string(), "--label-table");
+  writeWarpOutputs(w, segmentInfos({present.begin(), present.end()}, names), staging);
   return staging.commit();
 }
 

@@ -46,6 +46,7 @@ struct WarpJobInputs {
   std::filesystem::path labels;  ///< preop labelmap to warp (optional)
   std::filesystem::path grid;    ///< image whose grid the outputs use (optional: the image's own)
   Interpolation interpolation = Interpolation::Linear;  ///< image resampling
+  std::string labelTable;        ///< names of the warped segmentation's segments (labelNames: a built-in table or colour table file; empty: a .seg.nrrd's own names, else "brainshift")
 };
 
 /// Runs the warp stage from files into `outDir` (staged, then moved into place). Returns the

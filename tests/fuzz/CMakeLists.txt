@@ -21,8 +21,10 @@ brainshift_fuzzer(fuzz_surface_reader
 brainshift_fuzzer(fuzz_markups_reader
   SOURCES ${LIBREG}/report/markups_io.cpp
   LIBS reg_core nlohmann_json::nlohmann_json)
+brainshift_fuzzer(fuzz_table_reader LIBS reg_image)
 brainshift_fuzzer(fuzz_scene
   SOURCES ${LIBREG}/pipeline/scene.cpp ${LIBREG}/pipeline/json_reader.cpp
           ${LIBREG}/pipeline/registration_scene.cpp ${LIBREG}/pipeline/solver_run.cpp
+          ${LIBREG}/pipeline/label_roles.cpp
           ${LIBREG}/report/tsv_table.cpp
-  LIBS reg_core reg_materials reg_fem nlohmann_json::nlohmann_json)
+  LIBS reg_core reg_materials reg_fem reg_image nlohmann_json::nlohmann_json)

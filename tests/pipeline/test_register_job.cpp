@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
+#include <tuple>
 #include <fstream>
 #include <unistd.h>
 
 #include "core/error.h"
 #include "core/node_selection.h"
 #include "image/image_io.h"
+#include "image/segmentation_io.h"
 #include "mesh/image_mesher.h"
 #include "mesh/mesh_io.h"
 #include "phantom_writer.h"
@@ -129,7 +131,7 @@ TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
   const Eigen::Vector3d t(2.0, -4.0, 6.0);  // voxels are 2 mm
   ImageMeshOptions mo;  // the registration's own meshing, which is deterministic
   mo.sizeMm = o.meshSizeMm;
-  mo.labels = o.meshLabels;
+  mo.labels = {1, 2, 3, 4};  // the phantom's brain labels (the built-in 'brainshift' table's)
   const int nodeCount = meshLabelImage(readLabelImage(inputs().preopLabels), mo).nodeCount();
   const fs::path nodes = out.string() + "_nodes.txt";
   std::vector<int> all(static_cast<std::size_t>(nodeCount));
@@ -289,8 +291,8 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
       o.solver = RegistrationSolver::Newton;
       o.element = TetFormulation::Linear;
       o.parenchyma = NeoHookean::fromYoungPoisson(1000, 0.45);
-      o.materials.clear();  // one material everywhere
-      o.relativeStiffness.clear();
+      o.ventricleMaterial.reset();  // one material everywhere
+      o.tumourStiffness = 1;
       break;
     case 2: o.element = TetFormulation::Quadratic; break;
     case 3: o.element = TetFormulation::Linear; o.parenchyma = NeoHookean::fromYoungPoisson(1000, 0.45); break;
@@ -298,7 +300,7 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
   const Eigen::Vector3d t(2.0, -4.0, 6.0);  // whole voxels (2 mm)
   ImageMeshOptions mo;
   mo.sizeMm = o.meshSizeMm;
-  mo.labels = o.meshLabels;
+  mo.labels = {1, 2, 3, 4};  // the phantom's brain labels (the built-in 'brainshift' table's)
   const TetMesh mesh = meshLabelImage(readLabelImage(inputs().preopLabels), mo);
   const fs::path nodes = out.string() + "_nodes.txt";
   writeNodeFile(nodes, exteriorNodes(mesh), t);
@@ -326,7 +328,7 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
   // The report says what was modelled.
   const std::string m = r.report.modelled;
   if (GetParam() == 0) {
-    EXPECT_NE(m.find("label 2: void"), std::string::npos) << m;
+    EXPECT_NE(m.find("label 2 ventricles: void"), std::string::npos) << m;
   }
   if (GetParam() == 1) {
     EXPECT_NE(m.find("Newton"), std::string::npos) << m;
@@ -340,6 +342,81 @@ TEST_P(RegisterModels, SurfaceTranslationMovesTheInteriorRigidly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(VoidNewtonQuadraticLinear, RegisterModels, ::testing::Values(0, 1, 2, 3));
+
+// Structures by role, not by number: the phantom relabelled with FreeSurfer numbers (one flag
+// and a tumour label named by flag), or as a .seg.nrrd with arbitrary values and its own
+// segment names, gives the same mesh, solve and structure shifts as the phantom's own labels.
+TEST(RegisterJob, LabelRolesByTableOrSegmentNamesGiveTheSameResult) {
+  const fs::path dir = fs::temp_directory_path() / ("brainshift_register_roles_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const LabelImage labels = readLabelImage(inputs().preopLabels);
+  const auto relabel = [&](const std::map<Label, Label>& to) {
+    LabelImage r = labels;
+    for (auto& v : r.data) v = to.at(v);
+    return r;
+  };
+  // FreeSurfer: white matter 2, lateral ventricle 4, brainstem 16, CSF 24; the tumour 99 is not
+  // in FreeSurfer's table (named by flag), nor is the skull's 165 (outside).
+  const std::map<Label, Label> freesurfer{{0, 0}, {1, 2}, {2, 4}, {3, 99}, {4, 16}, {5, 24}, {6, 165}};
+  const std::map<Label, Label> arbitrary{{0, 0}, {1, 7}, {2, 3}, {3, 12}, {4, 1}, {5, 9}, {6, 4}};
+  writeLabelImage(relabel(freesurfer), dir / "aseg.nrrd");
+  writeSegmentation(relabel(arbitrary),
+                    {{7, "Brain parenchyma"}, {3, "Lateral ventricles"}, {12, "Tumor"}, {1, "Brain stem"}, {9, "CSF"}, {4, "Skull"}},
+                    dir / "case.seg.nrrd");
+
+  struct Run {
+    RegistrationOutcome outcome;
+    TetMesh mesh;
+  };
+  // Evidence from each case's own mesh: the exterior nodes of the top 15 mm pushed 3 mm down.
+  const auto run = [&](const fs::path& labelFile, const std::map<Label, Label>& to, RegistrationOptions o,
+                       const std::string& name) {
+    ImageMeshOptions mo;
+    mo.sizeMm = o.meshSizeMm;
+    for (Label l : {1, 2, 3, 4}) mo.labels.push_back(to.at(l));
+    std::sort(mo.labels.begin(), mo.labels.end());
+    Run r;
+    r.mesh = meshLabelImage(readLabelImage(labelFile), mo);
+    const double top = r.mesh.X.row(2).maxCoeff();
+    std::vector<int> cap;
+    for (int n : exteriorNodes(r.mesh))
+      if (r.mesh.X(2, n) > top - 15) cap.push_back(n);
+    RegistrationInputs in = inputs();
+    in.preopLabels = labelFile;
+    in.evidence.nodeDisplacements = dir / (name + "_nodes.txt");
+    writeNodeFile(in.evidence.nodeDisplacements, cap, Eigen::Vector3d(0, 0, -3));
+    o.figures = false;
+    r.outcome = runRegistration(in, o, dir / name);
+    return r;
+  };
+  RegistrationOptions fsOptions = coarse();
+  fsOptions.labelRoles.table = "freesurfer";
+  fsOptions.labelRoles.tumour = std::vector<Label>{99};
+  const std::map<Label, Label> same{{1, 1}, {2, 2}, {3, 3}, {4, 4}};
+  const Run base = run(inputs().preopLabels, same, coarse(), "phantom");
+  ASSERT_TRUE(base.outcome.solve.converged()) << base.outcome.solve.message;
+  for (const auto& [name, to, options, file] :
+       {std::tuple{"freesurfer", freesurfer, fsOptions, dir / "aseg.nrrd"},
+        std::tuple{"segmentation", arbitrary, coarse(), dir / "case.seg.nrrd"}}) {
+    SCOPED_TRACE(name);
+    const Run r = run(file, to, options, name);
+    ASSERT_TRUE(r.outcome.solve.converged()) << r.outcome.solve.message;
+    ASSERT_EQ(r.mesh.nodeCount(), base.mesh.nodeCount());
+    EXPECT_LT((r.mesh.X - base.mesh.X).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_EQ(r.outcome.solve.iterations, base.outcome.solve.iterations);
+    EXPECT_NEAR(r.outcome.report.maxDisplacementMm, base.outcome.report.maxDisplacementMm, 1e-9);
+    // The four meshed structures, each as the phantom's label it was renumbered from.
+    ASSERT_EQ(r.outcome.report.structures.size(), 4u);
+    for (const auto& s : base.outcome.report.structures) {
+      const auto it = std::find_if(r.outcome.report.structures.begin(), r.outcome.report.structures.end(),
+                                   [&](const StructureReport& t) { return t.label == to.at(s.label); });
+      ASSERT_NE(it, r.outcome.report.structures.end()) << s.name;
+      EXPECT_LT((it->predictedShift - s.predictedShift).cwiseAbs().maxCoeff(), 1e-9) << s.name << " as " << it->name;
+    }
+  }
+  fs::remove_all(dir);
+}
 
 // Newton with the skull contact does not converge on the faceted outline: refused before any
 // work, naming the options that make it run, with nothing written.
@@ -370,7 +447,7 @@ namespace {
 RegistrationInputs sinkingPatch(const RegistrationOptions& o, const fs::path& nodes) {
   ImageMeshOptions mo;
   mo.sizeMm = o.meshSizeMm;
-  mo.labels = o.meshLabels;
+  mo.labels = {1, 2, 3, 4};  // the phantom's brain labels (the built-in 'brainshift' table's)
   const TetMesh mesh = meshLabelImage(readLabelImage(inputs().preopLabels), mo);
   const std::vector<int> exterior = exteriorNodes(mesh);
   double zTop = -1e9;
@@ -508,21 +585,37 @@ TEST(RegistrationScene, ModelKeysReachTheOptionsAndBadValuesAreNamed) {
   // own material keeps it.
   const RegistrationOptions bm = parse("\"parenchyma\": {\"model\": \"bimodular\", \"E_compression_Pa\": 1800, "
                                        "\"E_extension_Pa\": 900, \"nu\": 0.49}, \"relative_stiffness\": {\"3\": 2}");
-  const Material tumour = labelMaterial(bm, 3);
+  const Material tumour = labelMaterial(bm, 3, LabelRole::Tumour);
   ASSERT_TRUE(std::holds_alternative<Bimodular>(tumour));
   EXPECT_NEAR(std::get<Bimodular>(tumour).muCompression, 2 * std::get<Bimodular>(bm.parenchyma).muCompression, 1e-9);
-  EXPECT_TRUE(std::holds_alternative<NeoHookean>(labelMaterial(bm, 2)));
-  EXPECT_TRUE(std::holds_alternative<Bimodular>(labelMaterial(bm, 1)));
+  EXPECT_TRUE(std::holds_alternative<NeoHookean>(labelMaterial(bm, 2, LabelRole::Ventricles)));
+  EXPECT_TRUE(std::holds_alternative<Bimodular>(labelMaterial(bm, 1, LabelRole::Brain)));
+  // Without a per-label factor the tumour role's factor applies (3x by default).
+  EXPECT_NEAR(smallStrainModuli(labelMaterial(bm, 9, LabelRole::Tumour)).mu,
+              3 * smallStrainModuli(bm.parenchyma).mu, 1e-6 * smallStrainModuli(bm.parenchyma).mu);
   // A factor for a label that has its own material would be ignored: refused, naming it.
-  expectError("\"relative_stiffness\": {\"2\": 5}", "model.relative_stiffness.2");
+  expectError("\"materials\": [{\"labels\": [2], \"model\": \"neo-hookean\", \"E_Pa\": 50, \"nu\": 0.1}], "
+              "\"relative_stiffness\": {\"2\": 5}", "model.relative_stiffness.2");
   // `materials` without the tumour keeps its default 3x (the two keys are independent).
   const RegistrationOptions mats = parse("\"materials\": [{\"labels\": [2], \"model\": \"neo-hookean\", \"E_Pa\": 50, \"nu\": 0.1}]");
-  EXPECT_NEAR(smallStrainModuli(labelMaterial(mats, 3)).mu, 3 * smallStrainModuli(mats.parenchyma).mu, 1e-9);
+  EXPECT_NEAR(smallStrainModuli(labelMaterial(mats, 3, LabelRole::Tumour)).mu, 3 * smallStrainModuli(mats.parenchyma).mu, 1e-9);
+  EXPECT_TRUE(std::holds_alternative<NeoHookean>(labelMaterial(mats, 2, LabelRole::Ventricles)));
+  // The ventricles' law by role, or the parenchyma's.
+  EXPECT_FALSE(parse("\"ventricle_material\": \"parenchyma\"").ventricleMaterial.has_value());
+  EXPECT_NEAR(parse("\"tumour_stiffness\": 5").tumourStiffness, 5, 0);
+  expectError("\"tumour_stiffness\": 0", "model.tumour_stiffness");
   expectError("\"refine\": [{\"centre_lps_mm\": [1, 2, 3], \"radius_mm\": -1, \"size_mm\": 2}]", "refine[0].radius_mm");
-  // A fixed label named on purpose must be meshed (with the defaults' labels 1-4, or named ones).
-  expectError("\"fixed_label\": 99", "fixed_label: label 99 is not among the meshed labels");
-  expectError("\"labels\": [1, 2, 3], \"fixed_label\": 4", "fixed_label: label 4 is not among the meshed labels");
-  EXPECT_EQ(parse("\"labels\": [1, 2, 3, 4], \"fixed_label\": 4").fixedLabel, 4);
+  // Label roles: lists of values or "none"; a table name or file.
+  const RegistrationOptions roles = parse("\"label_roles\": {\"table\": \"freesurfer\", \"tumour\": [99], \"fixed\": \"none\"}");
+  EXPECT_EQ(roles.labelRoles.table, "freesurfer");
+  ASSERT_TRUE(roles.labelRoles.tumour.has_value());
+  EXPECT_EQ(*roles.labelRoles.tumour, std::vector<Label>{99});
+  ASSERT_TRUE(roles.labelRoles.fixed.has_value());
+  EXPECT_TRUE(roles.labelRoles.fixed->empty());
+  EXPECT_FALSE(roles.labelRoles.brain.has_value());
+  expectError("\"label_roles\": {\"fixed\": [0]}", "model.label_roles.fixed");
+  expectError("\"label_roles\": {\"tumor\": [3]}", "tumor");
+  expectError("\"labels\": [1, 2, 3]", "model.labels");  // the old key: unknown
   // A void label must be meshed: checked when the job runs.
   RegistrationOptions bad = coarse();
   bad.voidLabels = {7};

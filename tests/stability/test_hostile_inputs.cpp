@@ -273,14 +273,20 @@ std::vector<Case> cases() {
                  return "register --quiet --scene " +
                         registrationScene(d, "\"mesh_size_mm\": 8, \"mesh_size_mm\": 6").string() + " --out " + o.string();
                }, 3, {"scene.json", "given twice"}});
-  v.push_back({codes, "model.labels 4294967297 (wraps to 1 in 32 bits)", [](const fs::path& d, const fs::path& o) {
-                 return "register --quiet --scene " + registrationScene(d, "\"labels\": [4294967297, 2, 3, 4]").string() +
+  v.push_back({codes, "model.label_roles.brain 4294967297 (wraps to 1 in 32 bits)", [](const fs::path& d, const fs::path& o) {
+                 return "register --quiet --scene " +
+                        registrationScene(d, "\"label_roles\": {\"brain\": [4294967297]}").string() + " --out " + o.string();
+               }, 3, {"model.label_roles.brain"}});
+  v.push_back({codes, "model.label_roles.fixed [99] (absent from the labelmap)", [](const fs::path& d, const fs::path& o) {
+                 return "register --quiet --scene " + registrationScene(d, "\"label_roles\": {\"fixed\": [99]}").string() +
                         " --out " + o.string();
-               }, 3, {"model.labels"}});
-  v.push_back({codes, "model.fixed_label 99 (not meshed)", [](const fs::path& d, const fs::path& o) {
-                 return "register --quiet --scene " + registrationScene(d, "\"fixed_label\": 99").string() +
-                        " --out " + o.string();
-               }, 3, {"fixed_label"}});
+               }, 3, {"label_roles.fixed", "label 99", "preop_labels.nrrd"}});
+  v.push_back({codes, "--label-table naming neither a built-in table nor a file", [](const fs::path&, const fs::path& o) {
+                 return registerArgs(o, "", "", "", "--label-table freesurfr");
+               }, 3, {"--label-table", "freesurfr"}});
+  v.push_back({codes, "labelmap with no brain label under its table", [](const fs::path&, const fs::path& o) {
+                 return registerArgs(o, "", "", "", "--brain-labels none");
+               }, 3, {"preop_labels.nrrd", "role brain", "--brain-labels"}});
   v.push_back({codes, "file name longer than the file system allows", [](const fs::path&, const fs::path& o) {
                  return registerArgs(o, "/tmp/" + std::string(300, 'x') + ".nrrd", "", "");
                }, 2, {"--labels", "xxxxxxxx"}});
@@ -395,8 +401,8 @@ TEST(HostileInputs, EveryCaseGetsItsExitCodeAndOneMessageNamingTheInputAndLeaves
           << " | " << cell(row.message) << " | " << cell(row.left) << " |\n";
     doc << "\nThe other defences, not rows of this table:\n\n"
            "- **Readers under fuzzing.** `tools/fuzz` feeds libFuzzer-mutated files to the image (NRRD,\n"
-           "  NIfTI, MetaImage), surface (.vtp, .vtk, .stl), point-list (.mrk.json, .fcsv) and scene\n"
-           "  readers, built with ASan and UBSan; a crash, leak, UB report, timeout or allocation above\n"
+           "  NIfTI, MetaImage), surface (.vtp, .vtk, .stl), point-list (.mrk.json, .fcsv), node-table,\n"
+           "  colour-table (.ctbl, FreeSurfer LUT) and scene readers, built with ASan and UBSan; a crash, leak, UB report, timeout or allocation above\n"
            "  2 GiB fails it; `tools/test` runs it: first the inputs that once broke a reader\n"
            "  (tests/fuzz/regressions/), then a fixed-seed run per reader. Leaks inside ITK and VTK, which the\n"
            "  project cannot free, are listed with their reason in tests/fuzz/lsan.supp.\n"
@@ -404,6 +410,11 @@ TEST(HostileInputs, EveryCaseGetsItsExitCodeAndOneMessageNamingTheInputAndLeaves
            "  100 random moments, the commit included, and checks that --out holds the complete old set\n"
            "  or the complete new one, never a mix, and that the next run removes the killed runs'\n"
            "  staging directories.\n"
+           "- **Disk full.** `DiskFull.ReplacingARunOnAFullDiskKeepsOneCompleteSet` (needs root: it mounts\n"
+           "  a small tmpfs) replaces an earlier set with free space from 0.1 to 1.6 new sets: every run\n"
+           "  exits 5 naming the output with the earlier set byte for byte, or 0 with the complete new\n"
+           "  set; none ends by a signal (ITK's PNG writer freed twice and HDF5 crashed in H5Fclose on\n"
+           "  a full disk: figures and .h5 files are now built in memory and written by plain writes).\n"
            "- **Memory errors and undefined behaviour in the whole suite.** `tools/test --sanitize`\n"
            "  builds every test with AddressSanitizer and UndefinedBehaviorSanitizer and runs them.\n"
            "- **Reader-level cases** (each with its own test in tests/image, tests/mesh, tests/report and\n"

@@ -2,7 +2,10 @@
 // report — from a registration scene (docs/register.md) or from flags for the common case.
 #include <cstdio>
 #include <iostream>
+#include <algorithm>
+#include <cstdlib>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "progress_bar.h"
@@ -34,7 +37,7 @@ const char* registerXml() {
     </image>
     <image type="label">
       <name>labels</name><longflag>labels</longflag><label>Preop labelmap</label>
-      <description>1 parenchyma, 2 ventricles, 3 tumour, 4 brainstem (others are not meshed).</description><channel>input</channel>
+      <description>Preop segmentation: a labelmap (1 parenchyma, 2 ventricles, 3 tumour, 4 brainstem unless a label table says otherwise) or a .seg.nrrd whose segment names give the roles.</description><channel>input</channel>
     </image>
     <geometry>
       <name>intraopSurface</name><longflag>intraop-surface</longflag><label>Exposed cortex surface</label>
@@ -77,6 +80,30 @@ const char* registerXml() {
 )";
 }
 
+namespace {
+
+// A label list flag: "none" (an empty list), or comma-separated values 1..65535; nothing when
+// the flag was not given.
+std::optional<std::vector<Label>> parseLabelList(const std::string& text, const char* flag) {
+  if (text.empty()) return std::nullopt;
+  std::vector<Label> v;
+  if (text == "none") return v;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    char* end = nullptr;
+    const long l = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || l < 1 || l > 65535)
+      throw CLI::ValidationError(flag, "'" + item + "' is not a label value 1..65535 (a list is comma separated, or 'none')");
+    v.push_back(static_cast<Label>(l));
+    at = comma + 1;
+  }
+  return v;
+}
+
+}  // namespace
+
 void addRegisterCommand(CLI::App& app) {
   struct Args {
     std::string scene, out;
@@ -85,9 +112,11 @@ void addRegisterCommand(CLI::App& app) {
     std::string interpolation = "linear", element = "averaged-pressure", solver = "dynamic-relaxation",
                 parenchyma = "ogden", skullSurface = "faceted";
     std::vector<int> voidLabels;
+    std::string brainLabels, tumourLabels, ventricleLabels, fixedLabels;
     std::vector<std::string> labelSizes;
-    bool quiet = false, verbose = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false;
-    double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::relativeStiffness, ::materials)
+    bool quiet = false, verbose = false, noFigures = false, noContact = false, xml = false, labelsAsEvidence = false,
+         voidVentricles = false;
+    double tumourStiffness = 3, ventricleE = 100;  // the library defaults (RegistrationOptions::tumourStiffness, ::ventricleMaterial)
     CLI::Option *tumourGiven = nullptr, *ventricleGiven = nullptr, *toleranceGiven = nullptr;
   };
   auto a = std::make_shared<Args>();
@@ -117,6 +146,12 @@ void addRegisterCommand(CLI::App& app) {
   c->add_option("--element", a->element, "element: averaged-pressure | linear | quadratic")->check(CLI::IsMember({"averaged-pressure", "linear", "quadratic"}))->capture_default_str();
   c->add_option("--solver", a->solver, "solver: dynamic-relaxation | newton")->check(CLI::IsMember({"dynamic-relaxation", "newton"}))->capture_default_str();
   c->add_option("--parenchyma", a->parenchyma, "parenchyma material: ogden (E 1200 Pa, alpha -4.7) | bimodular (E 1800/900 Pa) | neo-hookean (E 3000 Pa); nu 0.49")->check(CLI::IsMember({"bimodular", "neo-hookean", "ogden"}))->capture_default_str();
+  c->add_option("--label-table", a->o.labelRoles.table, "names of the label values: brainshift (1 parenchyma, 2 ventricles, 3 tumour, 4 brainstem) | freesurfer (aseg, aparc+aseg, SynthSeg) | a colour table file (.ctbl, FreeSurfer LUT); default: a .seg.nrrd's segment names, else brainshift");
+  c->add_option("--brain-labels", a->brainLabels, "labels of the parenchyma, comma separated (replaces what the names say)");
+  c->add_option("--tumour-labels", a->tumourLabels, "labels of the tumour, comma separated, or none");
+  c->add_option("--ventricle-labels", a->ventricleLabels, "labels of the ventricles, comma separated, or none");
+  c->add_option("--fixed-labels", a->fixedLabels, "labels whose inferior end is fixed (brainstem), comma separated, or none");
+  c->add_flag("--void-ventricles", a->voidVentricles, "ventricles meshed but left out of the mechanics (their walls move freely)");
   c->add_option("--void-labels", a->voidLabels, "labels meshed but left out of the mechanics (fluid cavities), e.g. 2");
   c->add_option("--label-size", a->labelSizes, "per-label mesh size LABEL:MM, repeatable (e.g. --label-size 3:2.5 refines the tumour)");
   c->add_option("--max-tets", a->o.maxPredictedTets, "refuse meshing above this predicted tet count (memory, time)")->check(CLI::PositiveNumber)->capture_default_str();
@@ -162,12 +197,16 @@ void addRegisterCommand(CLI::App& app) {
         if (l <= 0 || l > 65535) throw CLI::ValidationError("--void-labels", "label values are 1..65535");
         o.voidLabels.insert(static_cast<Label>(l));
       }
+      o.voidVentricles = a->voidVentricles;
+      o.labelRoles.brain = parseLabelList(a->brainLabels, "--brain-labels");
+      o.labelRoles.tumour = parseLabelList(a->tumourLabels, "--tumour-labels");
+      o.labelRoles.ventricles = parseLabelList(a->ventricleLabels, "--ventricle-labels");
+      o.labelRoles.fixed = parseLabelList(a->fixedLabels, "--fixed-labels");
       // Only flags actually given replace the library's default materials.
-      if (a->tumourGiven->count())
-        o.relativeStiffness[3] = a->tumourStiffness;
+      if (a->tumourGiven->count()) o.tumourStiffness = a->tumourStiffness;
       if (a->ventricleGiven->count()) {
-        if (a->ventricleE > 0) o.materials[2] = NeoHookean::fromYoungPoisson(a->ventricleE, 0.1);
-        else o.materials.erase(2);
+        if (a->ventricleE > 0) o.ventricleMaterial = NeoHookean::fromYoungPoisson(a->ventricleE, 0.1);
+        else o.ventricleMaterial.reset();
       }
     }
     // Progress bars instead of the library's stage lines; details stay in the report.

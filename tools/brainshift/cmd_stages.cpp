@@ -3,6 +3,8 @@
 #include <iostream>
 
 #include "commands.h"
+#include "image/label_table.h"
+#include "pipeline/label_roles.h"
 #include "pipeline/report_job.h"
 #include "pipeline/warp_job.h"
 
@@ -18,6 +20,7 @@ void addWarpCommand(CLI::App& app) {
   c->add_option("--mesh", a->in.mesh, "solved mesh, e.g. register's mesh_preop.vtu")->required()->check(CLI::ExistingFile);
   c->add_option("--image", a->in.image, "preop image to warp")->required()->check(CLI::ExistingFile);
   c->add_option("--labels", a->in.labels, "preop labelmap to warp")->check(CLI::ExistingFile);
+  c->add_option("--label-table", a->in.labelTable, "names of the labels' segments: brainshift | freesurfer | a colour table file (default: a .seg.nrrd's own names, else brainshift)");
   c->add_option("--grid", a->in.grid, "image whose grid the outputs use (default: the image's)")->check(CLI::ExistingFile);
   c->add_option("--interpolation", a->interpolation, "linear | bspline")->check(CLI::IsMember({"linear", "bspline"}))->capture_default_str();
   c->add_option("--out", a->out, "output directory")->required();
@@ -30,7 +33,7 @@ void addWarpCommand(CLI::App& app) {
 void addReportCommand(CLI::App& app) {
   struct Args {
     ReportJobInputs in;
-    std::string out;
+    std::string out, labelTable;
   };
   auto a = std::make_shared<Args>();
   auto* c = app.add_subcommand("report", "Report stage alone: COG shifts, Dice, Hausdorff, TRE from labelmaps on disk");
@@ -40,10 +43,11 @@ void addReportCommand(CLI::App& app) {
   c->add_option("--field", a->in.field, "displacement field (.h5/.nrrd), for landmarks and displacement statistics")->check(CLI::ExistingFile);
   c->add_option("--preop-landmarks", a->in.preopLandmarks, "preop landmarks (.mrk.json/.fcsv)")->check(CLI::ExistingFile);
   c->add_option("--intraop-landmarks", a->in.intraopLandmarks, "intraop landmarks")->check(CLI::ExistingFile);
+  c->add_option("--label-table", a->labelTable, "names of the structures: brainshift | freesurfer | a colour table file (default: a .seg.nrrd's own names, else brainshift)");
   c->add_option("--out", a->out, "output directory")->required();
   c->callback([a] {
-    const std::map<Label, std::string> names{{1, "parenchyma"}, {2, "ventricles"}, {3, "tumour"}, {4, "brainstem"},
-                                             {5, "csf"},        {6, "skull"}};
+    const std::map<Label, std::string> names = labelNames(a->labelTable, readSegmentNames(a->in.preopLabels),
+                                                          a->in.preopLabels.string(), "--label-table");
     for (const auto& f : runReportJob(a->in, names, a->out)) std::cout << "wrote " << f.string() << "\n";
   });
 }

@@ -9,8 +9,10 @@
 
 #include "core/error.h"
 #include "core/stopwatch.h"
+#include "mesh/rigid_surface_aabb.h"
 #include "warp/mesh_warp.h"
 #include "warp/resample.h"
+#include "warp/vacated_gap.h"
 
 namespace brainshift {
 namespace {
@@ -44,7 +46,7 @@ std::size_t centreVoxel(const ImageGeometry& f, int axis, int n, int i, int j, i
 // u' = u − S the deformed nodes are unchanged and d' = d + S inside (S is far larger than
 // any displacement), so inside ⇔ d' ≠ 0. With u' = −S the "deformed" mesh is the reference.
 struct Coverage {
-  DisplacementImage field;        // true resampling field (0 outside the deformed mesh)
+  DisplacementImage field;        // true resampling field (0 outside the deformed mesh; the vacated gap filled after)
   std::vector<char> deformed;     // voxel inside the deformed brain
   std::vector<char> reference;    // voxel inside the preop brain mesh
   int inverted = 0;
@@ -234,6 +236,11 @@ IntraopCase makeIntraopCase(const PhantomOptions& po, const PhantomCase& preop, 
   const ImageGeometry fine = fineGrid(grid, ax, nsub);
   Coverage cov = warpWithCoverage(truth.mesh, truth.u, fine);
   ic.warpInvertedTets = cov.inverted;
+  // The gap the brain left resamples from just outside the preop brain, as register's field
+  // does (fillVacatedGap): truth-warped preop labels then show the CSF or bone there, not brain.
+  std::vector<std::uint8_t> vacated(cov.deformed.size(), 0);
+  for (std::size_t v = 0; v < vacated.size(); ++v) vacated[v] = cov.reference[v] && !cov.deformed[v];
+  fillVacatedGap(cov.field, vacated, exteriorSurface(truth.mesh));
   LabelImage labelsFine = resampleLabels(preop.labels, cov.field);
   PhantomOptions cleanOptions = po;
   cleanOptions.noiseSigma = 0;  // the intraop scan gets its own noise

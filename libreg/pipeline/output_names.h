@@ -12,6 +12,8 @@ inline constexpr const char* warpedLabels = "warped_labels.nrrd";        ///< pr
 inline constexpr const char* warpedSegmentation = "warped_labels.seg.nrrd";  ///< the same as a Slicer segmentation
 inline constexpr const char* fieldH5 = "displacement_field.h5";          ///< resampling field, ITK HDF5 transform
 inline constexpr const char* fieldNrrd = "displacement_field.nrrd";      ///< resampling field, vector NRRD
+inline constexpr const char* modelingH5 = "displacement_field_modeling.h5";      ///< modelling field (preop grid), Slicer's inverse-field HDF5 transform
+inline constexpr const char* modelingNrrd = "displacement_field_modeling.nrrd";  ///< modelling field (preop grid), vector NRRD
 inline constexpr const char* meshPreop = "mesh_preop.vtu";               ///< mesh with point data displacement
 inline constexpr const char* meshIntraop = "mesh_intraop.vtu";           ///< the mesh displaced
 /// Base name of the report files (writeReport, report/report_tables.h).
@@ -20,8 +22,9 @@ inline constexpr const char* reportBase = "report";
 inline constexpr std::array<const char*, 3> figures = {"figure_axial.png", "figure_coronal.png",
                                                        "figure_displacement.png"};
 
-/// The files `brainshift warp` writes (writeWarpOutputs).
-inline constexpr std::array<const char*, 5> warp = {warpedT1, warpedLabels, warpedSegmentation, fieldH5, fieldNrrd};
+/// The files `brainshift warp` writes (writeWarpOutputs, writeModelingField).
+inline constexpr std::array<const char*, 7> warp = {warpedT1,  warpedLabels, warpedSegmentation, fieldH5,
+                                                    fieldNrrd, modelingH5,   modelingNrrd};
 /// The files writeReport may write under reportBase (`brainshift report`).
 inline constexpr std::array<const char*, 11> report = {
     "report.json", "report.md", "report_structures.tsv", "report_structures.schema.tsv",
@@ -31,9 +34,9 @@ inline constexpr std::array<const char*, 11> report = {
 /// Every file a registration may write. The report's are the names writeReport gives them
 /// under reportBase (report_landmarks.* only with landmarks, cog_observed only with intraop
 /// labels).
-inline constexpr std::array<const char*, 22> registration = {
+inline constexpr std::array<const char*, 24> registration = {
     solveJson,   warpedT1,    warpedLabels, warpedSegmentation,
-    fieldH5,     fieldNrrd,   meshPreop,    meshIntraop,
+    fieldH5,     fieldNrrd,   modelingH5,   modelingNrrd, meshPreop,    meshIntraop,
     "report.json", "report.md", "report_structures.tsv", "report_structures.schema.tsv",
     "report_timings.tsv", "report_timings.schema.tsv", "report_landmarks.tsv", "report_landmarks.schema.tsv",
     "cog_preop.mrk.json", "cog_predicted.mrk.json", "cog_observed.mrk.json",

@@ -373,22 +373,26 @@ std::vector<fs::path> commitSolveJsonOnly(OutputStaging& staging) { return stagi
 // --- warp --------------------------------------------------------------------------------
 
 std::string vacatedNote(std::size_t voxels) {
-  return std::to_string(voxels) + " voxels the brain vacated (inside the preop mesh, outside the "
-         "deformed one, e.g. under the craniotomy) are label 0 and intensity 0 in the warped T1 and "
-         "labels; the displacement field keeps d = 0 there";
+  return std::to_string(voxels) + " voxels the brain vacated (inside the preop mesh, outside the deformed one, e.g. "
+         "under the craniotomy) resample from 1 mm outside the preop brain outline (the CSF or bone there), in the "
+         "displacement field as in the warped T1 and labels";
 }
 
 // --- report and write ----------------------------------------------------------------------
 
-// The files written while the report is computed: the images and fields (zlib, HDF5) and
-// the meshes, on two threads. Every file is named before they start: the staging list is
-// touched by one thread at a time (writeWarpOutputs names its own before it writes).
+// The files written while the report is computed: the images and resampling fields (zlib,
+// HDF5), then the modelling field, on one thread; the meshes on another. Every file of the
+// second is named before they start: the staging list is touched by one thread at a time
+// (writeWarpOutputs and writeModelingField name their own before they write).
 class BackgroundWrites {
  public:
   BackgroundWrites(const WarpResult& w, const std::vector<SegmentInfo>& segments, const TetMesh& mesh,
-                   const TetMesh& deformed, const Eigen::Matrix3Xd& u, const fs::path& preopVtu,
-                   const fs::path& intraopVtu, OutputStaging& staging) {
-    warp_ = std::async(std::launch::async, [&w, &segments, &staging] { writeWarpOutputs(w, segments, staging); });
+                   const TetMesh& deformed, const Eigen::Matrix3Xd& u, const ImageGeometry& preopGrid,
+                   const fs::path& preopVtu, const fs::path& intraopVtu, OutputStaging& staging) {
+    warp_ = std::async(std::launch::async, [&w, &segments, &staging, &mesh, &u, preopGrid] {
+      writeWarpOutputs(w, segments, staging);
+      writeModelingField(mesh, u, preopGrid, staging);
+    });
     meshes_ = std::async(std::launch::async, [&mesh, &deformed, &u, preopVtu, intraopVtu] {
       MeshFields mf;
       mf.point.push_back({"displacement", u});
@@ -445,6 +449,8 @@ void writeFigures(RegistrationReport& rep, const RegistrationOptions& opt, const
   if (std::find(f.contourLabels.begin(), f.contourLabels.end(), figureLabel) == f.contourLabels.end())
     f.contourLabels.push_back(figureLabel);
   f.centre = figureCentre(rep.structures, figureLabel, images.grid);
+  for (const auto& s : rep.structures)
+    if (s.label == figureLabel) f.centreName = "predicted " + s.name + " COG";
   writeRegistrationFigures(f, files);
   rep.figures.assign(output_names::figures.begin(), output_names::figures.end());
 }
@@ -522,7 +528,7 @@ RegistrationOutcome runRegistration(const RegistrationInputs& in, const Registra
   TetMesh deformed = mesh;
   deformed.X += u;
   log.begin("report");
-  BackgroundWrites writes(w, segments, mesh, deformed, u, preopVtu, intraopVtu, staging);
+  BackgroundWrites writes(w, segments, mesh, deformed, u, images.preop.geometry, preopVtu, intraopVtu, staging);
   rep.caseName = "brainshift registration of " + in.preopImage.filename().string();
   rep.structures = structureReports(labels, w.warpedLabels, images.observedLabels(),
                                     structureSpecs(segmentInfos(roles.plan.meshed(), roles.plan.names)));

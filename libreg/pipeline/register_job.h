@@ -117,7 +117,9 @@ Material labelMaterial(const RegistrationOptions& o, Label l, LabelRole role);
 /// the outcome carries the status. Throws InputError naming the file or option on bad input.
 ///
 /// Outputs: warped_t1.nrrd, warped_labels.nrrd, warped_labels.seg.nrrd, displacement_field.h5
-/// and .nrrd (resampling convention: x + d(x) is the preop point), mesh_preop.vtu and
+/// and .nrrd (resampling convention, output grid: x + d(x) is the preop point; for images),
+/// displacement_field_modeling.h5 and .nrrd (modelling convention, preop grid: X + d(X) is
+/// where preop point X went; for points, models, tracts), mesh_preop.vtu and
 /// mesh_intraop.vtu (point data displacement), report.{json,md}, report_*.tsv + .schema.tsv,
 /// cog_*.mrk.json, figure_{axial,coronal,displacement}.png, solve.json.
 RegistrationOutcome runRegistration(const RegistrationInputs& inputs, const RegistrationOptions& options,

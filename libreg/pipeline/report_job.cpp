@@ -37,7 +37,13 @@ std::vector<fs::path> runReportJob(const ReportJobInputs& in, const std::map<Lab
     }
   rep.structures = structureReports(preop, warped, in.intraopLabels.empty() ? nullptr : &intraop, specs);
   if (!in.field.empty()) {
-    const DisplacementImage field = readDisplacementField(in.field);
+    FieldDirection direction;
+    const DisplacementImage field = readDisplacementField(in.field, &direction);
+    // Landmark errors pull intraop points back through x + d(x): a modelling field would
+    // move them the other way.
+    if (direction != FieldDirection::Resampling)
+      throw InputError("--field " + in.field.string() +
+                       ": a modelling field (points' direction); give the resampling field, register's displacement_field.h5");
     double maxD = 0, sum = 0;
     for (const auto& d : field.data) {
       maxD = std::max(maxD, static_cast<double>(d.norm()));

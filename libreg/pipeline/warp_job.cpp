@@ -1,35 +1,35 @@
 #include "pipeline/warp_job.h"
 
+#include <algorithm>
+#include <cmath>
 #include <future>
 #include <set>
 
 #include "core/error.h"
 #include "image/image_io.h"
-#include "mesh/mesh_io.h"
 #include "image/label_table.h"
+#include "mesh/mesh_io.h"
 #include "pipeline/label_roles.h"
+#include "mesh/rigid_surface_aabb.h"
 #include "pipeline/output_names.h"
 #include "warp/displacement_field_io.h"
+#include "warp/vacated_gap.h"
 
 namespace brainshift {
 
 namespace fs = std::filesystem;
 
 WarpResult warpStage(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
-                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation,
-                     float vacatedValue) {
+                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation) {
   WarpResult w;
   std::vector<std::uint8_t> now, before;
   w.field = meshResamplingField(mesh, u, grid, {}, &w.report, &now);
   meshResamplingField(mesh, Eigen::Matrix3Xd::Zero(3, mesh.nodeCount()), grid, {}, nullptr, &before);
+  std::vector<std::uint8_t> vacated(now.size(), 0);
+  for (std::size_t v = 0; v < now.size(); ++v) vacated[v] = before[v] && !now[v];
+  w.vacatedVoxels = fillVacatedGap(w.field, vacated, exteriorSurface(mesh));
   w.warped = resampleImage(image, w.field, interpolation);
   if (labels) w.warpedLabels = resampleLabels(*labels, w.field);
-  for (std::size_t v = 0; v < now.size(); ++v) {
-    if (now[v] || !before[v]) continue;
-    ++w.vacatedVoxels;
-    w.warped.data[v] = vacatedValue;
-    if (labels) w.warpedLabels.data[v] = 0;
-  }
   return w;
 }
 
@@ -66,6 +66,35 @@ void writeWarpOutputs(const WarpResult& w, const std::vector<SegmentInfo>& segme
   nrrdWrite.get();
 }
 
+ImageGeometry meshBoxGrid(const TetMesh& mesh, const ImageGeometry& grid, int pad) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (Eigen::Index n = 0; n < mesh.X.cols(); ++n) {
+    const Eigen::Vector3d ijk = grid.physicalToIndex(mesh.X.col(n));
+    lo = lo.cwiseMin(ijk);
+    hi = hi.cwiseMax(ijk);
+  }
+  ImageGeometry box = grid;
+  Eigen::Vector3d first;
+  for (int a = 0; a < 3; ++a) {
+    const int i0 = std::max(0, static_cast<int>(std::floor(lo[a])) - pad);
+    const int i1 = std::min(grid.size[a] - 1, static_cast<int>(std::ceil(hi[a])) + pad);
+    first[a] = i0;
+    box.size[a] = std::max(1, i1 - i0 + 1);
+  }
+  box.origin = grid.indexToPhysical(first);
+  return box;
+}
+
+void writeModelingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& preopGrid,
+                        OutputStaging& staging) {
+  const fs::path h5 = staging.file(output_names::modelingH5), nrrd = staging.file(output_names::modelingNrrd);
+  // On the mesh's box of the preop grid, two voxels wider: d = 0 on its rim, as outside it.
+  const DisplacementImage field = meshModelingField(mesh, u, meshBoxGrid(mesh, preopGrid, 2));
+  auto h5Write = std::async(std::launch::async, [&] { writeDisplacementFieldH5(field, h5, FieldDirection::Modeling); });
+  writeDisplacementFieldNrrd(field, nrrd, FieldDirection::Modeling);
+  h5Write.get();
+}
+
 std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir) {
   MeshFields fields;
   const TetMesh mesh = readMeshVtu(in.mesh, &fields);
@@ -84,6 +113,7 @@ std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir
       in.labels.empty() ? std::map<Label, std::string>{}
                         : labelNames(in.labelTable, readSegmentNames(in.labels), in.labels.string(), "--label-table");
   writeWarpOutputs(w, segmentInfos({present.begin(), present.end()}, names), staging);
+  writeModelingField(mesh, u, image.geometry, staging);
   return staging.commit();
 }
 

@@ -20,17 +20,16 @@ struct WarpResult {
   ScalarImage warped;       ///< preop image resampled through it
   LabelImage warpedLabels;  ///< preop labels resampled (nearest); empty when no labels were given
   MeshWarpReport report;    ///< voxels covered, inverted tets skipped, time
-  std::size_t vacatedVoxels = 0;  ///< voxels inside the preop mesh but outside the deformed one
+  std::size_t vacatedVoxels = 0;  ///< voxels inside the preop mesh but outside the deformed one (filled by fillVacatedGap)
 };
 
 /// Field of `mesh` displaced by `u` (3×nodes, mm) on `grid`; `image` (and `labels` if not
 /// null) resampled through it. Voxels the brain vacated (inside the undeformed mesh, outside
-/// the deformed one: the gap under a craniotomy) keep d = 0 in the field — a transform cannot
-/// say "nothing came here" — but in the warped image and labels they get `vacatedValue` and
-/// label 0, not the preop brain that the identity would show there.
+/// the deformed one: the gap under a craniotomy) resample from 1 mm outside the preop brain
+/// outline (fillVacatedGap: the CSF or bone there, not the preop brain that d = 0 would
+/// show), in the field as in the warped image and labels.
 WarpResult warpStage(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
-                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation,
-                     float vacatedValue = 0.0f);
+                     const ScalarImage& image, const LabelImage* labels, Interpolation interpolation);
 
 /// Segments for the labels in `values`, named from `names` ("label<N>" otherwise), Slicer-like colours.
 std::vector<SegmentInfo> segmentInfos(const std::vector<Label>& values, const std::map<Label, std::string>& names);
@@ -38,6 +37,17 @@ std::vector<SegmentInfo> segmentInfos(const std::vector<Label>& values, const st
 /// Writes warped_t1.nrrd, warped_labels.nrrd + .seg.nrrd (with labels), displacement_field.h5
 /// and displacement_field.nrrd into the staging directory.
 void writeWarpOutputs(const WarpResult& w, const std::vector<SegmentInfo>& segments, OutputStaging& staging);
+
+/// The part of `grid` (same spacing and direction) that holds `mesh`'s nodes, `pad` voxels
+/// wider on every side, clamped to `grid`.
+ImageGeometry meshBoxGrid(const TetMesh& mesh, const ImageGeometry& grid, int pad);
+
+/// Computes the modelling field of `mesh` displaced by `u` on the mesh's box of `preopGrid`
+/// (meshBoxGrid, 2 voxels of d = 0 around the brain; meshModelingField: exact, for points,
+/// models and tracts) and writes it as displacement_field_modeling.h5 and .nrrd into the
+/// staging directory (named first: call it from one thread at a time).
+void writeModelingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& preopGrid,
+                        OutputStaging& staging);
 
 /// Inputs of `brainshift warp`.
 struct WarpJobInputs {

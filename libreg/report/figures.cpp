@@ -110,7 +110,7 @@ void put(Canvas* c, int x, int y, const Rgb& rgb) {
 
 // Outlines each layer: label pixels with a face neighbour outside the label
 // (itk::BinaryContourImageFilter on the nearest-neighbour section of the labelmap).
-void drawContours(Canvas* canvas, const std::vector<ContourLayer>& layers, const Frame& f) {
+void drawContours(Canvas* canvas, const std::vector<ContourLayer>& layers, const Frame& f, int pixels) {
   using Mask = itk::Image<unsigned char, 2>;
   for (const auto& layer : layers) {
     if (!layer.labels) continue;
@@ -132,14 +132,17 @@ void drawContours(Canvas* canvas, const std::vector<ContourLayer>& layers, const
     const unsigned char* edge = contour->GetOutput()->GetBufferPointer();
     for (int r = 0; r < f.height; ++r)
       for (int c = 0; c < f.width; ++c)
-        if (edge[static_cast<std::size_t>(r) * f.width + c]) put(canvas, c, r, layer.colour);
+        if (edge[static_cast<std::size_t>(r) * f.width + c])
+          for (int dy = 0; dy < pixels; ++dy)
+            for (int dx = 0; dx < pixels; ++dx)
+              if (c + dx < f.width && r + dy < f.height) put(canvas, c + dx, r + dy, layer.colour);
   }
 }
 
-void drawScaleBar(Canvas* canvas, const Frame& f, double mm) {
+void drawScaleBar(Canvas* canvas, const Frame& f, double mm, int thickness) {
   const int len = static_cast<int>(std::lround(mm / f.h));
   if (len <= 0 || len > f.width - 8) return;
-  for (int t = 0; t < 2; ++t)
+  for (int t = 0; t < thickness; ++t)
     for (int x = 0; x < len; ++x) put(canvas, 5 + x, f.height - 6 - t, {255, 255, 255});
 }
 
@@ -152,29 +155,102 @@ const std::map<char, std::vector<const char*>>& glyphs() {
       {'6', {"111", "100", "111", "101", "111"}}, {'7', {"111", "001", "001", "001", "001"}},
       {'8', {"111", "101", "111", "101", "111"}}, {'9', {"111", "101", "111", "001", "111"}},
       {'.', {"0", "0", "0", "0", "1"}},           {'-', {"000", "000", "111", "000", "000"}},
-      {'m', {"00000", "00000", "11110", "10101", "10101"}}, {' ', {"0", "0", "0", "0", "0"}}};
+      {'m', {"00000", "00000", "11110", "10101", "10101"}}, {' ', {"0", "0", "0", "0", "0"}},
+      {'A', {"010", "101", "111", "101", "101"}}, {'B', {"110", "101", "110", "101", "110"}},
+      {'C', {"011", "100", "100", "100", "011"}}, {'D', {"110", "101", "101", "101", "110"}},
+      {'E', {"111", "100", "110", "100", "111"}}, {'F', {"111", "100", "110", "100", "100"}},
+      {'G', {"011", "100", "101", "101", "011"}}, {'H', {"101", "101", "111", "101", "101"}},
+      {'I', {"111", "010", "010", "010", "111"}}, {'J', {"001", "001", "001", "101", "010"}},
+      {'K', {"101", "101", "110", "101", "101"}}, {'L', {"100", "100", "100", "100", "111"}},
+      {'M', {"101", "111", "111", "101", "101"}}, {'N', {"110", "101", "101", "101", "101"}},
+      {'O', {"010", "101", "101", "101", "010"}}, {'P', {"110", "101", "110", "100", "100"}},
+      {'Q', {"010", "101", "101", "110", "011"}}, {'R', {"110", "101", "110", "101", "101"}},
+      {'S', {"011", "100", "010", "001", "110"}}, {'T', {"111", "010", "010", "010", "010"}},
+      {'U', {"101", "101", "101", "101", "111"}}, {'V', {"101", "101", "101", "101", "010"}},
+      {'W', {"101", "101", "111", "111", "101"}}, {'X', {"101", "101", "010", "101", "101"}},
+      {'Y', {"101", "101", "010", "010", "010"}}, {'Z', {"111", "001", "010", "100", "111"}},
+      {':', {"0", "1", "0", "1", "0"}},           {';', {"0", "1", "0", "1", "1"}},
+      {',', {"0", "0", "0", "1", "1"}},           {'|', {"1", "1", "1", "1", "1"}},
+      {'(', {"01", "10", "10", "10", "01"}},      {')', {"10", "01", "01", "01", "10"}},
+      {'/', {"001", "001", "010", "100", "100"}}, {'=', {"000", "111", "000", "111", "000"}},
+      {'+', {"000", "010", "111", "010", "000"}}};
   return g;
 }
 
 constexpr int kGlyphScale = 2;
 
-int textWidth(const std::string& s) {
+// Glyph rows of a character; a character without a glyph is drawn as a space.
+const std::vector<const char*>& glyph(char ch) {
+  const auto it = glyphs().find(ch);
+  return it != glyphs().end() ? it->second : glyphs().at(' ');
+}
+
+int textWidth(const std::string& s, int scale = kGlyphScale) {
   int w = 0;
-  for (char ch : s) w += (static_cast<int>(std::string(glyphs().at(ch)[0]).size()) + 1) * kGlyphScale;
+  for (char ch : s) w += (static_cast<int>(std::string(glyph(ch)[0]).size()) + 1) * scale;
   return w;
 }
 
-void drawText(Canvas* canvas, int x, int y, const std::string& s, const Rgb& rgb) {
+void drawText(Canvas* canvas, int x, int y, const std::string& s, const Rgb& rgb, int scale = kGlyphScale) {
   for (char ch : s) {
-    const auto& rows = glyphs().at(ch);
+    const auto& rows = glyph(ch);
     const int w = static_cast<int>(std::string(rows[0]).size());
     for (int r = 0; r < 5; ++r)
       for (int c = 0; c < w; ++c)
         if (rows[r][c] == '1')
-          for (int dy = 0; dy < kGlyphScale; ++dy)
-            for (int dx = 0; dx < kGlyphScale; ++dx)
-              put(canvas, x + c * kGlyphScale + dx, y + r * kGlyphScale + dy, rgb);
-    x += (w + 1) * kGlyphScale;
+          for (int dy = 0; dy < scale; ++dy)
+            for (int dx = 0; dx < scale; ++dx) put(canvas, x + c * scale + dx, y + r * scale + dy, rgb);
+    x += (w + 1) * scale;
+  }
+}
+
+// Text over the image: black halo one glyph pixel wide, then the text.
+void drawHaloText(Canvas* canvas, int x, int y, const std::string& s, const Rgb& rgb, int scale) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      if (dx || dy) drawText(canvas, x + dx * scale, y + dy * scale, s, {0, 0, 0}, scale);
+  drawText(canvas, x, y, s, rgb, scale);
+}
+
+// Height of the annotation lines below the section (0 without annotations).
+int stripHeight(const FigureAnnotations& a) {
+  if (!a.enabled) return 0;
+  const int lines = (a.title.empty() ? 0 : 1) + (a.legend.empty() ? 0 : 1);
+  return lines == 0 ? 0 : 4 + lines * 8 * a.scale;
+}
+
+// The title and legend lines below the section (rows from `top`), the orientation letters at
+// the section's edges (columns +L: R left, L right; rows A/P (axial) or S/I (coronal)), and the
+// scale bar's length above it.
+void drawAnnotations(Canvas* canvas, const FigureAnnotations& a, SectionPlane plane, int sectionWidth, int top,
+                     double scaleBarMm, const Frame& f) {
+  if (!a.enabled) return;
+  const int k = a.scale, glyphH = 5 * k;
+  int y = top + 4;
+  if (!a.title.empty()) {
+    drawText(canvas, 4, y, a.title, {255, 255, 255}, k);
+    y += 8 * k;
+  }
+  int x = 4;
+  for (const auto& e : a.legend) {
+    for (int dy = 0; dy < glyphH; ++dy)
+      for (int dx = 0; dx < glyphH; ++dx) put(canvas, x + dx, y + dy, e.colour);
+    x += glyphH + 2 * k;
+    drawText(canvas, x, y, e.text, {255, 255, 255}, k);
+    x += textWidth(e.text, k) + 4 * k;
+  }
+  const int len = static_cast<int>(std::lround(scaleBarMm / f.h));
+  if (scaleBarMm > 0 && len > 0 && len <= f.width - 8) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g mm", scaleBarMm);
+    drawHaloText(canvas, 5, f.height - 8 - glyphH - 2 * k, text, {255, 255, 255}, k);
+  }
+  if (a.orientation) {
+    const int midY = f.height / 2 - glyphH / 2, midX = sectionWidth / 2 - textWidth("A", k) / 2;
+    drawHaloText(canvas, 2 * k, midY, "R", {255, 255, 255}, k);
+    drawHaloText(canvas, sectionWidth - textWidth("L", k) - k, midY, "L", {255, 255, 255}, k);
+    drawHaloText(canvas, midX, 2 * k, plane == SectionPlane::Axial ? "A" : "S", {255, 255, 255}, k);
+    drawHaloText(canvas, midX, f.height - glyphH - 2 * k, plane == SectionPlane::Axial ? "P" : "I", {255, 255, 255}, k);
   }
 }
 
@@ -238,7 +314,8 @@ FigureInfo writeSectionFigure(const ScalarImage& t1, const std::vector<ContourLa
   const auto grey = sample<float, Linear>(t1, f, 0.0f);
   FigureInfo info;
   info.width = info.sectionWidth = f.width;
-  info.height = f.height;
+  info.sectionHeight = f.height;
+  info.height = f.height + stripHeight(options.annotations);
   std::vector<float> nonzero;
   for (float g : grey)
     if (g != 0) nonzero.push_back(g);
@@ -246,15 +323,16 @@ FigureInfo writeSectionFigure(const ScalarImage& t1, const std::vector<ContourLa
   info.windowLow = std::isnan(options.windowLow) ? percentile(nonzero, 0.01) : options.windowLow;
   info.windowHigh = std::isnan(options.windowHigh) ? percentile(nonzero, 0.99) : options.windowHigh;
   const double span = info.windowHigh > info.windowLow ? info.windowHigh - info.windowLow : 1.0;
-  auto canvas = makeCanvas(f.width, f.height);
+  auto canvas = makeCanvas(info.width, info.height);
   for (int r = 0; r < f.height; ++r)
     for (int c = 0; c < f.width; ++c) {
       const double t = std::clamp((grey[static_cast<std::size_t>(r) * f.width + c] - info.windowLow) / span, 0.0, 1.0);
       const auto g = static_cast<unsigned char>(std::lround(255 * t));
       put(canvas, c, r, {g, g, g});
     }
-  drawContours(canvas, contours, f);
-  drawScaleBar(canvas, f, options.scaleBarMm);
+  drawContours(canvas, contours, f, options.contourPixels);
+  drawScaleBar(canvas, f, options.scaleBarMm, 2 * options.contourPixels);
+  drawAnnotations(canvas, options.annotations, plane, f.width, f.height, options.scaleBarMm, f);
   writePng(canvas, png);
   return info;
 }
@@ -273,7 +351,8 @@ FigureInfo writeDisplacementFigure(const DisplacementImage& field, const std::ve
 
   FigureInfo info;
   info.sectionWidth = f.width;
-  info.height = f.height;
+  info.sectionHeight = f.height;
+  info.height = f.height + stripHeight(options.annotations);
   info.windowLow = std::isnan(options.windowLow) ? 0.0 : options.windowLow;
   info.windowHigh = std::isnan(options.windowHigh) ? *std::max_element(mag.begin(), mag.end()) : options.windowHigh;
   const double span = info.windowHigh > info.windowLow ? info.windowHigh - info.windowLow : 1.0;
@@ -283,7 +362,9 @@ FigureInfo writeDisplacementFigure(const DisplacementImage& field, const std::ve
   const int gap = 8, barWidth = 16, margin = 10;
   const int barX = f.width + gap;
   info.width = barX + barWidth + 4 + std::max(textWidth(high), textWidth(low)) + 4;
-  auto canvas = makeCanvas(info.width, f.height);
+  if (options.annotations.enabled)  // the title and legend below need the width
+    info.width = std::max(info.width, textWidth(options.annotations.title, options.annotations.scale) + 8);
+  auto canvas = makeCanvas(info.width, info.height);
   for (int r = 0; r < f.height; ++r)
     for (int c = 0; c < f.width; ++c)
       put(canvas, c, r, colourMap((mag[static_cast<std::size_t>(r) * f.width + c] - info.windowLow) / span));
@@ -294,8 +375,9 @@ FigureInfo writeDisplacementFigure(const DisplacementImage& field, const std::ve
   }
   drawText(canvas, barX + barWidth + 4, top, high, {255, 255, 255});
   drawText(canvas, barX + barWidth + 4, bottom - 5 * kGlyphScale + 1, low, {255, 255, 255});
-  drawContours(canvas, contours, f);
-  drawScaleBar(canvas, f, options.scaleBarMm);
+  drawContours(canvas, contours, f, options.contourPixels);
+  drawScaleBar(canvas, f, options.scaleBarMm, 2 * options.contourPixels);
+  drawAnnotations(canvas, options.annotations, plane, f.width, f.height, options.scaleBarMm, f);
   writePng(canvas, png);
   return info;
 }

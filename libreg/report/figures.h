@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/image_grid.h"
@@ -29,6 +30,22 @@ struct ContourLayer {
   Rgb colour{255, 0, 0};               ///< contour colour
 };
 
+/// One entry of a figure's legend: a colour swatch and its text.
+struct LegendEntry {
+  Rgb colour{255, 255, 255};  ///< swatch colour (a contour's)
+  std::string text;           ///< e.g. "PREOP"
+};
+
+/// What a figure says about itself (nothing by default). Text is drawn with built-in glyphs:
+/// upper-case letters, digits, space and . , : ; - + = ( ) / | and lower-case m.
+struct FigureAnnotations {
+  bool enabled = false;              ///< draw the annotations below and on the section
+  std::string title;                 ///< first line below the section (e.g. the slice position)
+  std::vector<LegendEntry> legend;   ///< second line below the section: swatch + text per entry
+  bool orientation = true;           ///< the patient directions at the section's edges, as Slicer shows them (R/L, A/P, S/I)
+  int scale = 2;                     ///< glyph pixel size (1: 3×5-pixel letters)
+};
+
 /// Section grid and rendering.
 struct SectionOptions {
   double pixelMm = 1.0;     ///< in-plane sampling step, mm
@@ -37,7 +54,9 @@ struct SectionOptions {
   double windowLow = std::numeric_limits<double>::quiet_NaN();   ///< grey (T1) or colour-map (|d|, mm) value shown black/darkest; NaN: 1st percentile (T1) or 0 (|d|)
   double windowHigh = std::numeric_limits<double>::quiet_NaN();  ///< value shown white/brightest; NaN: 99th percentile (T1) or the section's max (|d|)
   double scaleBarMm = 10;   ///< length of the white scale bar drawn bottom-left, mm (0: none)
+  int contourPixels = 1;    ///< contour line width, pixels (the scale bar is twice as thick)
   std::optional<Eigen::Vector3d> viewCentre;  ///< LPS point the field of view is centred on (projected onto the section); default: the section point
+  FigureAnnotations annotations;  ///< title, legend, orientation letters, scale-bar length (off by default)
 };
 
 /// What was drawn.
@@ -45,6 +64,7 @@ struct FigureInfo {
   int width = 0;          ///< PNG width, pixels
   int height = 0;         ///< PNG height, pixels
   int sectionWidth = 0;   ///< width of the section part (the colour bar, if any, is to its right)
+  int sectionHeight = 0;  ///< height of the section part (the annotations, if any, are below it)
   double windowLow = 0;   ///< value mapped to the darkest colour
   double windowHigh = 0;  ///< value mapped to the brightest colour
 };

@@ -2,6 +2,10 @@
 
 #include "report/figures.h"
 
+#include <cctype>
+#include <cstdio>
+#include <string>
+
 namespace brainshift {
 
 Eigen::Vector3d figureCentre(const std::vector<StructureReport>& structures, Label figureLabel,
@@ -12,17 +16,43 @@ Eigen::Vector3d figureCentre(const std::vector<StructureReport>& structures, Lab
   return centre;
 }
 
+namespace {
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// "AXIAL, S 41.0 mm, THROUGH THE PREDICTED TUMOUR COG" (Slicer's RAS slice position).
+std::string title(const std::string& what, SectionPlane plane, const Eigen::Vector3d& centre, const std::string& name) {
+  char position[64];
+  if (plane == SectionPlane::Axial) std::snprintf(position, sizeof position, "AXIAL, S %.1f mm", centre.z());
+  else std::snprintf(position, sizeof position, "CORONAL, A %.1f mm", -centre.y());
+  return what + position + (name.empty() ? "" : ", THROUGH THE " + upper(name));
+}
+
+}  // namespace
+
 void writeRegistrationFigures(const RegistrationFigures& f, const std::array<std::filesystem::path, 3>& files) {
+  const Rgb preop{255, 60, 60}, predicted{60, 255, 60}, intraop{80, 160, 255};
   std::vector<ContourLayer> contours;
   for (Label l : f.contourLabels) {
-    contours.push_back({f.preopLabels, l, {255, 60, 60}});       // preop: red
-    contours.push_back({f.predictedLabels, l, {60, 255, 60}});   // predicted: green
-    if (f.intraopLabels) contours.push_back({f.intraopLabels, l, {80, 160, 255}});  // intraop: blue
+    contours.push_back({f.preopLabels, l, preop});
+    contours.push_back({f.predictedLabels, l, predicted});
+    if (f.intraopLabels) contours.push_back({f.intraopLabels, l, intraop});
   }
   SectionOptions so;
   so.pixelMm = f.pixelMm;
+  so.contourPixels = 2;
+  so.annotations.enabled = true;
+  so.annotations.scale = 3;
+  so.annotations.legend = {{preop, "PREOP"}, {predicted, "PREDICTED"}};
+  if (f.intraopLabels) so.annotations.legend.push_back({intraop, "INTRAOP"});
+  so.annotations.title = title("", SectionPlane::Axial, f.centre, f.centreName);
   writeSectionFigure(*f.background, contours, f.centre, SectionPlane::Axial, files[0], so);
+  so.annotations.title = title("", SectionPlane::Coronal, f.centre, f.centreName);
   writeSectionFigure(*f.background, contours, f.centre, SectionPlane::Coronal, files[1], so);
+  so.annotations.title = title("|D| IN mm, ", SectionPlane::Coronal, f.centre, f.centreName);
   writeDisplacementFigure(*f.field, contours, f.centre, SectionPlane::Coronal, files[2], so);
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "core/image_grid.h"
@@ -21,7 +22,8 @@ struct RegistrationFigures {
   const LabelImage* intraopLabels = nullptr;    ///< observed intraop labelmap: blue contours (null: none)
   std::vector<Label> contourLabels;             ///< labels outlined, in drawing order (each in every labelmap)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< LPS point the sections pass through, mm
-  double pixelMm = 0.5;                         ///< in-plane sampling, mm (321 px across the 160 mm view)
+  std::string centreName;                       ///< what `centre` is, for the titles (e.g. "predicted tumour COG")
+  double pixelMm = 0.25;                        ///< in-plane sampling, mm (641 px across the 160 mm view)
 };
 
 /// The sections' centre: the predicted centre of gravity of the structure labelled
@@ -30,7 +32,10 @@ Eigen::Vector3d figureCentre(const std::vector<StructureReport>& structures, Lab
                              const ImageGeometry& grid);
 
 /// Writes the axial T1 section, the coronal T1 section and the coronal displacement
-/// section, in that order, to `files` (PNG). Throws OutputError naming the file.
+/// section, in that order, to `files` (PNG), each titled with its plane and slice position
+/// as Slicer shows it (RAS: axial S = LPS z, coronal A = −LPS y), a legend of the contour
+/// colours, the patient directions at the edges and a 10 mm scale bar. Throws OutputError
+/// naming the file.
 void writeRegistrationFigures(const RegistrationFigures& figures, const std::array<std::filesystem::path, 3>& files);
 
 }  // namespace brainshift

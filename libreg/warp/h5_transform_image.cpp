@@ -44,25 +44,25 @@ void writeString(hid_t file, const char* path, const std::string& value, const s
   check(H5Dwrite(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), what, path);
 }
 
-// A 1-D double dataset (ITK's WriteParameters for double transforms).
-void writeDoubles(hid_t file, const char* path, const double* values, std::size_t count, const std::string& what) {
+// A 1-D dataset of `type` (H5T_NATIVE_DOUBLE or _FLOAT: ITK's WriteParameters).
+void writeArray(hid_t file, const char* path, hid_t type, const void* values, std::size_t count,
+                const std::string& what) {
   const hsize_t n = count;
   Handle space(check(H5Screate_simple(1, &n, nullptr), what, "make a dataspace"), H5Sclose);
-  Handle set(check(H5Dcreate2(file, path, H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                   what, path),
+  Handle set(check(H5Dcreate2(file, path, type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), what, path),
              H5Dclose);
-  check(H5Dwrite(set.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), what, path);
+  check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), what, path);
 }
 
 }  // namespace
 
 std::string itkTransformH5Image(const std::string& transformType, const double* fixedParameters,
-                                std::size_t fixedCount, const double* parameters, std::size_t count,
+                                std::size_t fixedCount, const float* parameters, std::size_t count,
                                 const std::string& what) {
   // The core driver keeps the file in memory (no backing store); it grows in steps of the
   // expected size, so a field is allocated once.
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), what, "make file access properties"), H5Pclose);
-  const std::size_t expected = (fixedCount + count) * sizeof(double) + (1u << 16);
+  const std::size_t expected = fixedCount * sizeof(double) + count * sizeof(float) + (1u << 16);
   check(H5Pset_fapl_core(fapl.id, expected, 0), what, "select the in-memory driver");
   // HDF5 refuses two open files of one name, even in memory.
   static std::atomic<unsigned> serial{0};
@@ -83,8 +83,8 @@ std::string itkTransformH5Image(const std::string& transformType, const double* 
                H5Gclose);
   writeString(file.id, "/TransformGroup/0/TransformType", transformType, what);
   // ITK's dataset names, misspelt as ITK spells them.
-  writeDoubles(file.id, "/TransformGroup/0/TranformFixedParameters", fixedParameters, fixedCount, what);
-  writeDoubles(file.id, "/TransformGroup/0/TranformParameters", parameters, count, what);
+  writeArray(file.id, "/TransformGroup/0/TranformFixedParameters", H5T_NATIVE_DOUBLE, fixedParameters, fixedCount, what);
+  writeArray(file.id, "/TransformGroup/0/TranformParameters", H5T_NATIVE_FLOAT, parameters, count, what);
 
   check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), what, "flush the file");
   const ssize_t size = H5Fget_file_image(file.id, nullptr, 0);

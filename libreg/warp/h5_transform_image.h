@@ -11,10 +11,11 @@
 namespace brainshift {
 
 /// The bytes of an HDF5 file holding one ITK transform of type `transformType` (e.g.
-/// "DisplacementFieldTransform_double_3_3") with these fixed parameters and parameters
-/// (doubles). `what` names the file in an OutputError.
+/// "DisplacementFieldTransform_float_3_3") with these fixed parameters (doubles) and
+/// parameters (floats, as in a transform of float precision). `what` names the file in an
+/// OutputError.
 std::string itkTransformH5Image(const std::string& transformType, const double* fixedParameters,
-                                std::size_t fixedCount, const double* parameters, std::size_t count,
+                                std::size_t fixedCount, const float* parameters, std::size_t count,
                                 const std::string& what);
 
 }  // namespace brainshift

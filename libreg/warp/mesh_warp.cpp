@@ -155,4 +155,14 @@ DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3X
   return field;
 }
 
+DisplacementImage meshModelingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
+                                    MeshWarpReport* report) {
+  if (u.cols() != mesh.X.cols())
+    throw InputError("meshModelingField: displacement has " + std::to_string(u.cols()) + " nodes, mesh has " +
+                     std::to_string(mesh.X.cols()));
+  TetMesh deformed = mesh;
+  deformed.X += u;
+  return meshResamplingField(deformed, -u, grid, {}, report);
+}
+
 }  // namespace brainshift

@@ -54,4 +54,12 @@ DisplacementImage meshResamplingField(const TetMesh& mesh, const Eigen::Matrix3X
                                       const MeshWarpOptions& options = {}, MeshWarpReport* report = nullptr,
                                       std::vector<std::uint8_t>* covered = nullptr);
 
+/// Modelling field on `grid` (the direction points move, Slicer's "to parent"): for a voxel
+/// centre X inside the undeformed tet T, d(X) = Σ_a b_a u_a, b the barycentric coordinates
+/// of X in T — the FE displacement itself, exact, no inversion. So X + d(X) is where the
+/// preop point X went; d = 0 outside the mesh. (It is meshResamplingField of the deformed
+/// mesh moved back by −u, whose inverse map is X ↦ X + u(X).)
+DisplacementImage meshModelingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& grid,
+                                    MeshWarpReport* report = nullptr);
+
 }  // namespace brainshift

@@ -166,6 +166,32 @@ TEST(RegisterJob, WholeVoxelTranslationMovesTumourAndVentriclesExactly) {
         EXPECT_LT((c.lps - p.lps - t).cwiseAbs().maxCoeff(), 0.05);
       }
   EXPECT_EQ(tumours, 1);
+  // The modelling field (preop grid, for points) is t wherever the preop brain is, from
+  // register and from the warp stage alike; a report refuses it as --field.
+  for (const fs::path& dirOut : {out, outWarp}) {
+    FieldDirection direction;
+    const DisplacementImage m = readDisplacementField(dirOut / "displacement_field_modeling.nrrd", &direction);
+    EXPECT_EQ(direction, FieldDirection::Modeling);
+    // On the brain's box of the preop grid: same spacing and direction, fewer voxels.
+    const LabelImage preopLabels = readLabelImage(in.preopLabels);
+    EXPECT_LT(m.data.size(), preopLabels.data.size());
+    EXPECT_LT((m.geometry.spacing - preopLabels.geometry.spacing).norm(), 1e-9);
+    const Eigen::Vector3d corner = preopLabels.geometry.physicalToIndex(m.geometry.origin);
+    EXPECT_LT((corner - corner.array().round().matrix()).norm(), 1e-6) << "the box is not on the preop grid";
+    std::size_t brain = 0;
+    double maxErr = 0;
+    for (std::size_t v = 0; v < m.data.size(); ++v)
+      if (m.data[v].norm() > 0) {
+        ++brain;
+        maxErr = std::max(maxErr, (m.data[v].cast<double>() - t).norm());
+      }
+    EXPECT_GT(brain, 10000u);
+    EXPECT_LT(maxErr, 1e-4);
+    readDisplacementField(dirOut / "displacement_field_modeling.h5", &direction);
+    EXPECT_EQ(direction, FieldDirection::Modeling);
+  }
+  ri.field = out / "displacement_field_modeling.h5";
+  EXPECT_THROW(runReportJob(ri, {{3, "tumour"}}, outReport.string() + "2"), InputError);
 
   // The node file must fit the mesh: one id too many is an input error naming the file.
   std::ofstream(nodes, std::ios::app) << nodeCount << " 0 0 0\n";

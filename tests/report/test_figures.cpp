@@ -119,6 +119,45 @@ TEST(Figures, DisplacementMagnitudeWithColourBar) {
   EXPECT_TRUE(colourNear(png, {20 + 10, 20}, {255, 255, 255}));  // tumour contour
 }
 
+// Annotations: a strip below the section with the title and a legend of the contour colours,
+// the patient directions at the edges as Slicer shows them (axial: R left, L right, A up,
+// P down), the scale bar's length. Told apart by glyph shape: R's top row is "110", L's "100".
+TEST(Figures, AnnotatedSectionHasLegendAndOrientationLetters) {
+  const Scene s;
+  const auto dir = test::scratchDir("figures_annotated");
+  SectionOptions o;
+  o.widthMm = o.heightMm = 70;
+  o.scaleBarMm = 0;  // its length label would reach the P at this small size
+  o.annotations.enabled = true;
+  o.annotations.scale = 2;
+  o.annotations.title = "AXIAL, S 18.2 mm";
+  o.annotations.legend = {{kPreop, "PREOP"}, {kPredicted, "PREDICTED"}};
+  const auto info = writeSectionFigure(s.t1, s.layers(), kCog, SectionPlane::Axial, dir / "annotated.png", o);
+  const auto png = readPng(dir / "annotated.png");
+  EXPECT_EQ(info.sectionHeight, 71);
+  EXPECT_EQ(info.height, 71 + 4 + 2 * 8 * 2);  // two lines of 5-row glyphs, scale 2
+  EXPECT_EQ(static_cast<int>(png->GetLargestPossibleRegion().GetSize()[1]), info.height);
+  // The section's pixels are where they were without annotations.
+  EXPECT_EQ(sectionPixel(kCog, SectionPlane::Axial, o, kCog), Eigen::Vector2i(35, 35));
+  // Legend: the first swatch (preop colour) at the start of the second line.
+  const int legendY = 71 + 4 + 8 * 2;
+  EXPECT_EQ(at(png, 4 + 3, legendY + 3), kPreop);
+  // R at the left edge, L at the right, A at the top, P at the bottom (scale k = 2).
+  const int k = 2, midY = 71 / 2 - 5 * k / 2;
+  const Rgb white{255, 255, 255};
+  EXPECT_EQ(at(png, 2 * k, midY), white);                      // R: top row, column 0
+  EXPECT_EQ(at(png, 2 * k + k, midY), white);                  // R: top row, column 1
+  const int lx = 71 - (3 + 1) * k - k;                         // L's left column
+  EXPECT_EQ(at(png, lx, midY), white);                         // L: top row, column 0
+  EXPECT_NE(at(png, lx + k, midY), white);                     // L: top row, column 1 is blank
+  const int midX = 71 / 2 - (3 + 1) * k / 2;
+  EXPECT_EQ(at(png, midX + k, 2 * k), white);                  // A: top row "010"
+  EXPECT_EQ(at(png, midX, 71 - 5 * k - 2 * k), white);         // P: top row "110"
+  // Without annotations nothing is added.
+  o.annotations.enabled = false;
+  EXPECT_EQ(writeSectionFigure(s.t1, s.layers(), kCog, SectionPlane::Axial, dir / "plain.png", o).height, 71);
+}
+
 TEST(Figures, UnwritableOutputIsAnOutputError) {
   const Scene s;
   EXPECT_THROW(writeSectionFigure(s.t1, {}, kCog, SectionPlane::Axial, "/nonexistent-dir/x.png"), OutputError);

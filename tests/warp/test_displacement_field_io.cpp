@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <unistd.h>
 
@@ -112,6 +113,28 @@ TEST(DisplacementFieldIO, H5IsAnItkDisplacementFieldTransform) {
   expectTransformsLikeField(t, f.geometry);
   expectSameField(readDisplacementField(path), f);
   EXPECT_FALSE(hasPartialFiles(dir.path));
+}
+
+// The modelling direction: Slicer's InverseDisplacementFieldTransform in .h5, `displacement
+// field type:=modeling` in .nrrd; both read back as Modeling with the same field, and the
+// resampling files as Resampling.
+TEST(DisplacementFieldIO, ModelingFieldsSayTheirDirection) {
+  TempDir dir;
+  const DisplacementImage f = testField();
+  for (const char* name : {"model.h5", "model.nrrd", "resample.h5", "resample.nrrd"}) {
+    const bool modeling = std::string(name).rfind("model", 0) == 0;
+    const fs::path path = dir.path / name;
+    const FieldDirection written = modeling ? FieldDirection::Modeling : FieldDirection::Resampling;
+    if (path.extension() == ".h5") writeDisplacementFieldH5(f, path, written);
+    else writeDisplacementFieldNrrd(f, path, written);
+    FieldDirection read = modeling ? FieldDirection::Resampling : FieldDirection::Modeling;
+    expectSameField(readDisplacementField(path, &read), f);
+    EXPECT_EQ(read, written) << name;
+  }
+  std::ifstream h5(dir.path / "model.h5", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(h5)), {});
+  EXPECT_NE(bytes.find("InverseDisplacementFieldTransform_float_3_3"), std::string::npos);
+  EXPECT_NE(nrrdHeader(dir.path / "model.nrrd").find("displacement field type:=modeling\n"), std::string::npos);
 }
 
 TEST(DisplacementFieldIO, ReadsAFieldInsideACompositeTransform) {

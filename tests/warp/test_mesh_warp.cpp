@@ -223,3 +223,47 @@ TEST(MeshResamplingField, WrongDisplacementSizeIsInputError) {
   g.size = {4, 4, 4};
   EXPECT_THROW(meshResamplingField(mesh, Eigen::Matrix3Xd::Zero(3, 5), g), InputError);
 }
+
+// The modelling field of an affine map is the map's displacement itself, at every voxel of
+// the undeformed box, and zero outside it; it and the resampling field are inverse maps.
+TEST(MeshModelingField, AffineDisplacementExactInsideTheUndeformedMesh) {
+  Eigen::Matrix3d A;
+  A << 1.08, 0.04, -0.03,  //
+      -0.05, 0.94, 0.07,   //
+      0.02, -0.06, 1.05;
+  const Eigen::Vector3d b(2.5, -1.25, 0.75);
+  const TetMesh mesh = testBox();
+  const Eigen::Matrix3Xd u = ((A - Eigen::Matrix3d::Identity()) * mesh.X).colwise() + b;
+  const ImageGeometry grid = obliqueGrid({40, 38, 42}, Eigen::Vector3d(-3.1, -2.7, -4.2), Eigen::Vector3d(0.7, 0.65, 0.6),
+                                         Eigen::Vector3d(0.3, 1, 0.2), 12.0);
+  MeshWarpReport rep;
+  const DisplacementImage m = meshModelingField(mesh, u, grid, &rep);
+  const DisplacementImage r = meshResamplingField(mesh, u, grid);
+  std::size_t inside = 0;
+  double maxErr = 0;
+  for (int k = 0; k < grid.size[2]; ++k)
+    for (int j = 0; j < grid.size[1]; ++j)
+      for (int i = 0; i < grid.size[0]; ++i) {
+        const Eigen::Vector3d X = voxelPoint(grid, i, j, k);
+        const Eigen::Vector3d d = m.data[grid.linear(i, j, k)].cast<double>();
+        if (strictlyInsideBox(X, 0, 20, 1e-6)) {
+          ++inside;
+          maxErr = std::max(maxErr, (d - ((A - Eigen::Matrix3d::Identity()) * X + b)).norm());
+        } else if (outsideBox(X, 0, 20, 1e-6)) {
+          EXPECT_EQ(d.norm(), 0.0) << "voxel " << i << "," << j << "," << k << " outside the undeformed mesh";
+        }
+      }
+  EXPECT_GT(inside, 5000u);
+  EXPECT_LT(maxErr, 2e-5);
+  EXPECT_EQ(rep.invertedTets, 0);
+  // Inverse maps: where the resampling field's voxel x comes from X = x + r(x) inside the
+  // box, X moves back to x by the (affine, hence exactly interpolated) modelling map.
+  double roundTrip = 0;
+  for (std::size_t v = 0; v < r.data.size(); ++v) {
+    if (r.data[v].norm() == 0) continue;
+    const Eigen::Vector3d x = grid.indexToPhysical(Eigen::Vector3d(v % 40, (v / 40) % 38, v / (40 * 38)));
+    const Eigen::Vector3d X = x + r.data[v].cast<double>();
+    roundTrip = std::max(roundTrip, (X + (A - Eigen::Matrix3d::Identity()) * X + b - x).norm());
+  }
+  EXPECT_LT(roundTrip, 2e-5);
+}

@@ -380,19 +380,19 @@ std::string vacatedNote(std::size_t voxels) {
 
 // --- report and write ----------------------------------------------------------------------
 
-// The files written while the report is computed: the images and resampling fields (zlib,
-// HDF5), then the modelling field, on one thread; the meshes on another. Every file of the
-// second is named before they start: the staging list is touched by one thread at a time
-// (writeWarpOutputs and writeModelingField name their own before they write).
+// The files written while the report is computed, on three threads: the images and
+// resampling fields; the modelling field; the meshes. Files are named before the threads
+// start (the staging list is touched by one thread at a time; writeWarpOutputs names its
+// own before it writes, the others are named here).
 class BackgroundWrites {
  public:
   BackgroundWrites(const WarpResult& w, const std::vector<SegmentInfo>& segments, const TetMesh& mesh,
                    const TetMesh& deformed, const Eigen::Matrix3Xd& u, const ImageGeometry& preopGrid,
                    const fs::path& preopVtu, const fs::path& intraopVtu, OutputStaging& staging) {
-    warp_ = std::async(std::launch::async, [&w, &segments, &staging, &mesh, &u, preopGrid] {
-      writeWarpOutputs(w, segments, staging);
-      writeModelingField(mesh, u, preopGrid, staging);
-    });
+    const fs::path h5 = staging.file(output_names::modelingH5), nrrd = staging.file(output_names::modelingNrrd);
+    warp_ = std::async(std::launch::async, [&w, &segments, &staging] { writeWarpOutputs(w, segments, staging); });
+    modeling_ = std::async(std::launch::async,
+                           [&mesh, &u, preopGrid, h5, nrrd] { writeModelingField(mesh, u, preopGrid, h5, nrrd); });
     meshes_ = std::async(std::launch::async, [&mesh, &deformed, &u, preopVtu, intraopVtu] {
       MeshFields mf;
       mf.point.push_back({"displacement", u});
@@ -400,14 +400,15 @@ class BackgroundWrites {
       writeMeshVtu(deformed, intraopVtu, mf);
     });
   }
-  // Waits for both, rethrowing their errors (a destroyed future waits too, e.g. on a throw).
+  // Waits for all, rethrowing their errors (a destroyed future waits too, e.g. on a throw).
   void wait() {
     warp_.get();
+    modeling_.get();
     meshes_.get();
   }
 
  private:
-  std::future<void> warp_, meshes_;
+  std::future<void> warp_, modeling_, meshes_;
 };
 
 std::vector<StructureSpec> structureSpecs(const std::vector<SegmentInfo>& segments) {

@@ -86,8 +86,7 @@ ImageGeometry meshBoxGrid(const TetMesh& mesh, const ImageGeometry& grid, int pa
 }
 
 void writeModelingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& preopGrid,
-                        OutputStaging& staging) {
-  const fs::path h5 = staging.file(output_names::modelingH5), nrrd = staging.file(output_names::modelingNrrd);
+                        const fs::path& h5, const fs::path& nrrd) {
   // On the mesh's box of the preop grid, two voxels wider: d = 0 on its rim, as outside it.
   const DisplacementImage field = meshModelingField(mesh, u, meshBoxGrid(mesh, preopGrid, 2));
   auto h5Write = std::async(std::launch::async, [&] { writeDisplacementFieldH5(field, h5, FieldDirection::Modeling); });
@@ -113,7 +112,8 @@ std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir
       in.labels.empty() ? std::map<Label, std::string>{}
                         : labelNames(in.labelTable, readSegmentNames(in.labels), in.labels.string(), "--label-table");
   writeWarpOutputs(w, segmentInfos({present.begin(), present.end()}, names), staging);
-  writeModelingField(mesh, u, image.geometry, staging);
+  writeModelingField(mesh, u, image.geometry, staging.file(output_names::modelingH5),
+                     staging.file(output_names::modelingNrrd));
   return staging.commit();
 }
 

@@ -44,10 +44,10 @@ ImageGeometry meshBoxGrid(const TetMesh& mesh, const ImageGeometry& grid, int pa
 
 /// Computes the modelling field of `mesh` displaced by `u` on the mesh's box of `preopGrid`
 /// (meshBoxGrid, 2 voxels of d = 0 around the brain; meshModelingField: exact, for points,
-/// models and tracts) and writes it as displacement_field_modeling.h5 and .nrrd into the
-/// staging directory (named first: call it from one thread at a time).
+/// models and tracts) and writes it to `h5` and `nrrd` (output_names::modelingH5 and
+/// modelingNrrd in a staging directory).
 void writeModelingField(const TetMesh& mesh, const Eigen::Matrix3Xd& u, const ImageGeometry& preopGrid,
-                        OutputStaging& staging);
+                        const std::filesystem::path& h5, const std::filesystem::path& nrrd);
 
 /// Inputs of `brainshift warp`.
 struct WarpJobInputs {

@@ -116,10 +116,14 @@ void checkMetaImageHeader(const std::filesystem::path& path) {
   }
 }
 
+bool isNifti(const std::filesystem::path& path);
+void checkNiftiGeometry(const std::filesystem::path& path);
+
 itk::ImageIOBase::Pointer inspect(const std::filesystem::path& path) {
   detail::registerImageIO();
   requireInputFile(path, "image");
   if (isMetaImage(path)) checkMetaImageHeader(path);
+  if (isNifti(path)) checkNiftiGeometry(path);
   const auto teem = detail::nrrdLock(path);
   LibraryMessages library;
   auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
@@ -164,6 +168,8 @@ struct NiftiLayout {
   int bytes = 0;           // per voxel
   long long count = 0;     // voxels
   long long offset = 0;    // vox_offset: where the voxels start
+  bool header = false;     // a NIfTI-1/2 header was read (the fields below are its)
+  bool finiteGeometry = true;  // pixdim, quatern_b/c/d, qoffset and srow all finite
 };
 
 NiftiLayout niftiLayout(gzFile f) {
@@ -182,6 +188,18 @@ NiftiLayout niftiLayout(gzFile f) {
     return v;
   };
   const bool v1 = size == 348;
+  // The geometry fields ITK turns into spacing, origin and direction (an SVD that aborts the
+  // process on a NaN or Inf: tests/fuzz). NIfTI-1 floats: pixdim 76–107, quatern/qoffset
+  // 256–279, srow 280–327; NIfTI-2 doubles: pixdim 104–167, quatern/qoffset 352–399,
+  // srow 400–495.
+  L.header = true;
+  const auto finiteRange = [&](int from, int to, auto type) {
+    for (int at = from; at < to; at += static_cast<int>(sizeof type))
+      if (!std::isfinite(get(at, type))) return false;
+    return true;
+  };
+  L.finiteGeometry = v1 ? finiteRange(76, 108, float{}) && finiteRange(256, 328, float{})
+                        : finiteRange(104, 168, double{}) && finiteRange(352, 496, double{});
   L.datatype = get(v1 ? 70 : 12, std::int16_t{});
   // Bytes per voxel from the datatype, as niftilib takes it (bitpix, which may disagree, only
   // for a datatype it does not know; ITK refuses those).
@@ -211,6 +229,17 @@ NiftiLayout niftiLayout(gzFile f) {
   L.offset = std::max<long long>(L.offset, size);
   L.ok = L.bytes > 0;
   return L;
+}
+
+// Refuses a NIfTI header whose spacing, quaternion, offset or sform holds a NaN or Inf
+// before ITK reads it (ITK's orientation SVD aborts on them).
+void checkNiftiGeometry(const std::filesystem::path& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return;  // ITK reports unreadable files
+  const NiftiLayout L = niftiLayout(f);
+  gzclose(f);
+  if (L.header && !L.finiteGeometry)
+    throw InputError(path.string() + ": the NIfTI header's geometry (pixdim, quatern, qoffset or srow) holds NaN or Inf");
 }
 
 // Refuses a single-file NIfTI whose voxel data is shorter than its header promises

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -193,6 +194,25 @@ TEST(ImageInput, NiftiWithZeroBitpixIsStillCheckedAgainstTheFileSize) {
   std::memcpy(&bytes[108], &negative, 4);
   spit(lab, bytes);
   expectInputError([&] { readLabelImage(lab); }, lab, "truncated");
+}
+
+// A NaN or Inf in the header's geometry (spacing, quaternion, offset, sform) is refused before
+// ITK reads it: ITK's orientation SVD aborted the process on one (tests/fuzz).
+TEST(ImageInput, NiftiWithNonFiniteGeometryIsRefusedBeforeItk) {
+  const fs::path lab = scratch("labels.nii");
+  writeLabelImage(ramp<Label>(obliqueGeometry()), lab);
+  const std::string good = slurp(lab);
+  for (int at : {80, 256, 276, 300, 324}) {  // pixdim[1], quatern_b, qoffset_z, srow_y[1], srow_z[3]
+    std::string bytes = good;
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+      std::memcpy(&bytes[at], &bad, 4);
+      spit(lab, bytes);
+      expectInputError([&] { readImageGeometry(lab); }, lab, "holds NaN or Inf");
+      expectInputError([&] { readLabelImage(lab); }, lab, "holds NaN or Inf");
+    }
+  }
+  spit(lab, good);
+  EXPECT_NO_THROW(readLabelImage(lab));
 }
 
 // The NIfTI library under ITK prints "** ERROR ..." lines for a header it refuses; the user

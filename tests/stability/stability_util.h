@@ -3,7 +3,9 @@
 // directory checks.
 #include <Eigen/Core>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <set>
 #include <string>
 #include <unistd.h>
@@ -46,6 +48,12 @@ struct ScratchDir {
   ScratchDir(const ScratchDir&) = delete;
   ScratchDir& operator=(const ScratchDir&) = delete;
 };
+
+/// The bytes of a file ("" when it cannot be read).
+inline std::string fileBytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 /// File names in `dir` (empty when it does not exist).
 inline std::set<std::string> filesIn(const std::filesystem::path& dir) {

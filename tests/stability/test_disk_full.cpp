@@ -27,16 +27,11 @@ namespace {
 using test::CliRun;
 using test::runCli;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // Every file of a directory (name → bytes).
 std::map<std::string, std::string> contents(const fs::path& dir) {
   std::map<std::string, std::string> m;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file()) m[e.path().filename().string()] = slurp(e.path());
+    if (e.is_regular_file()) m[e.path().filename().string()] = fileBytes(e.path());
   return m;
 }
 

@@ -35,11 +35,6 @@ namespace {
 using test::CliRun;
 using test::runCli;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 void spit(const fs::path& p, const std::string& bytes) {
   std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
 }
@@ -108,7 +103,7 @@ fs::path labelsAs(const fs::path& dir, const std::string& name) {
 // The case's labelmap as a detached NRRD header whose space directions are `directions`.
 fs::path labelsWithDirections(const fs::path& dir, const std::string& name, const std::string& directions) {
   const fs::path p = labelsAs(dir, name);
-  std::string h = slurp(p);
+  std::string h = fileBytes(p);
   const auto at = h.find("space directions:");
   h.replace(at, h.find('\n', at) - at, "space directions: " + directions);
   spit(p, h);
@@ -183,14 +178,14 @@ std::vector<Case> cases() {
                }, 3, {"cut.nii.gz"}});
   v.push_back({wrong, "labelmap .nii.gz with a bad CRC-32", [](const fs::path& d, const fs::path& o) {
                  const fs::path p = labelsAs(d, "crc.nii.gz");
-                 std::string b = slurp(p);
+                 std::string b = fileBytes(p);
                  b[b.size() - 8] ^= 0x5a;
                  spit(p, b);
                  return registerArgs(o, p.string(), "", "");
                }, 3, {"crc.nii.gz", "corrupt gzip data"}});
   v.push_back({wrong, "gzip NRRD labelmap with flipped data bytes", [](const fs::path& d, const fs::path& o) {
                  const fs::path p = labelsAs(d, "flipped.nrrd");
-                 std::string b = slurp(p);
+                 std::string b = fileBytes(p);
                  const std::size_t data = b.find("\n\n") + 2;
                  b[data + (b.size() - data) / 2] ^= 0xff;
                  spit(p, b);
@@ -304,7 +299,7 @@ std::vector<Case> cases() {
   v.push_back({codes, "NIfTI with an unknown datatype (the NIfTI library printed its own lines)",
                [](const fs::path& d, const fs::path& o) {
                  const fs::path p = labelsAs(d, "datatype.nii");
-                 std::string b = slurp(p);
+                 std::string b = fileBytes(p);
                  b[70] = 0x7f;
                  b[71] = 0;
                  spit(p, b);
@@ -369,7 +364,7 @@ TEST(HostileInputs, EveryCaseGetsItsExitCodeAndOneMessageNamingTheInputAndLeaves
     EXPECT_EQ(msg.size(), r.code == 2 ? 2u : 1u) << r.out;
     for (const auto& name : c.names) EXPECT_NE(r.out.find(name), std::string::npos) << name << " not in: " << r.out;
     EXPECT_EQ(filesIn(out), before) << "--out changed";
-    EXPECT_EQ(slurp(out / "report.json"), "{\"old\": true}\n");
+    EXPECT_EQ(fileBytes(out / "report.json"), "{\"old\": true}\n");
     std::string left = filesIn(out) == before ? "the old set, unchanged" : "CHANGED";
     for (const auto& f : filesIn(dir))
       if (f.rfind(".out.staging", 0) == 0) left += "; a staging directory remains", ADD_FAILURE() << f;

@@ -459,13 +459,6 @@ bool isNrrd(const std::filesystem::path& path) {
   return ext == ".nrrd" || ext == ".nhdr";
 }
 
-// The voxel data is all there and intact, as far as the format lets us tell before ITK
-// reads it (ITK reads short or damaged compressed data without an error).
-void checkPayload(const std::filesystem::path& path) {
-  if (isNifti(path)) checkNiftiSize(path);
-  if (isNrrd(path)) checkNrrdGzip(path);
-  if (isMetaImage(path)) checkMetaImageZlib(path);
-}
 
 template <class T>
 Image<T> readAs(const std::filesystem::path& path) {
@@ -540,6 +533,14 @@ void writeAs(const Image<T>& img, const std::filesystem::path& path) {
 
 }  // namespace
 
+// The voxel data is all there and intact, as far as the format lets us tell before ITK
+// reads it (ITK reads short or damaged compressed data without an error).
+void detail::checkPayload(const std::filesystem::path& path) {
+  if (isNifti(path)) checkNiftiSize(path);
+  if (isNrrd(path)) checkNrrdGzip(path);
+  if (isMetaImage(path)) checkMetaImageZlib(path);
+}
+
 ImageGeometry readImageGeometry(const std::filesystem::path& path) {
   const auto io = inspect(path);
   return headerGeometry(*io, path);
@@ -547,7 +548,7 @@ ImageGeometry readImageGeometry(const std::filesystem::path& path) {
 
 ScalarImage readScalarImage(const std::filesystem::path& path) {
   const auto io = inspect(path);
-  checkPayload(path);
+  detail::checkPayload(path);
   if (isNifti(path) && niftiHasNonFinite(path))
     throw InputError(path.string() + ": image contains NaN or Inf values");
   ScalarImage img = io->GetComponentType() == IOComponent::FLOAT ? readNative<float>(*io, path) : readAs<float>(path);
@@ -558,7 +559,7 @@ ScalarImage readScalarImage(const std::filesystem::path& path) {
 
 LabelImage readLabelImage(const std::filesystem::path& path) {
   const auto io = inspect(path);
-  checkPayload(path);
+  detail::checkPayload(path);
   const auto ct = io->GetComponentType();
   if (ct == IOComponent::FLOAT || ct == IOComponent::DOUBLE)
     throw InputError(path.string() + ": wrong pixel type for a labelmap (" +

@@ -20,6 +20,10 @@ void registerImageIO();
 /// once — concurrent writers on a full disk, concurrent reads of corrupt inputs — would share.
 std::unique_lock<std::mutex> nrrdLock(const std::filesystem::path& path);
 
+/// Refuses (InputError naming the file) voxel data that is shorter than its header promises
+/// or fails its gzip/zlib checks, for NIfTI, NRRD and MetaImage files, before ITK reads it.
+void checkPayload(const std::filesystem::path& path);
+
 /// An ITK exception's description without ITK's "ITK ERROR: NiftiImageIO(0x55d0…): " prefix
 /// (an object address, different on every run, that tells a user nothing).
 inline std::string itkReason(const itk::ExceptionObject& e) {

@@ -120,6 +120,16 @@ const char* roleName(LabelRole r) {
 
 LabelRole roleOfName(const std::string& name) { return matchRole(name).value_or(LabelRole::Outside); }
 
+int rolePriority(const std::string& name) {
+  switch (roleOfName(name)) {
+    case LabelRole::Tumour: return 4;
+    case LabelRole::Ventricles: return 3;
+    case LabelRole::Fixed: return 2;
+    case LabelRole::Brain: return 1;
+    default: return 0;
+  }
+}
+
 const std::string& LabelRoleOptions::Names::of(LabelRole r) const {
   switch (r) {
     case LabelRole::Tumour: return tumour;

@@ -32,6 +32,11 @@ const char* roleName(LabelRole r);
 /// Outside.
 LabelRole roleOfName(const std::string& name);
 
+/// How strongly a segment of this name claims a voxel it shares with others (flattening
+/// overlapping segments, readSegmentation): tumour 4, ventricles 3, fixed end 2, brain 1,
+/// outside 0.
+int rolePriority(const std::string& name);
+
 /// A built-in table of names: "brainshift" (the synthetic phantom's: 1 parenchyma,
 /// 2 ventricles, 3 tumour, 4 brainstem, 5 csf, 6 skull) or "freesurfer" (FreeSurfer aseg / aparc+aseg /
 /// SynthSeg values and names). Empty for another name.
@@ -77,8 +82,8 @@ struct LabelPlan {
 };
 
 /// Resolves `o` against the labelmap read from `labelFile` whose voxel counts per value are
-/// `counts` (labelVoxelCounts). `segmentNames`: the file's own segment names (readSegmentNames;
-/// empty for a plain labelmap). Throws InputError naming the file and the role or option: no
+/// `counts` (labelVoxelCounts). `segmentNames`: the file's own segment names
+/// (readSegmentation; empty for a plain labelmap). Throws InputError naming the file and the role or option: no
 /// brain label, an explicitly listed label absent or in two roles, an unknown table.
 LabelPlan resolveLabelRoles(const LabelRoleOptions& o, const std::map<Label, std::size_t>& counts,
                             const std::map<Label, std::string>& segmentNames, const std::filesystem::path& labelFile);

@@ -21,7 +21,6 @@
 #include "fem/contact.h"
 #include "fem/fe_model.h"
 #include "image/image_io.h"
-#include "image/label_table.h"
 #include "image/labelmap.h"
 #include "image/segmentation_io.h"
 #include "mesh/image_mesher.h"
@@ -133,9 +132,13 @@ struct ModelLabels {
   std::set<Label> voids;  // meshed labels left out of the mechanics (voidLabels, and the ventricles with voidVentricles)
 };
 
-ModelLabels resolveModelLabels(const LabelImage& labels, const RegistrationInputs& in, const RegistrationOptions& opt) {
+ModelLabels resolveModelLabels(const Segmentation& preop, const RegistrationInputs& in, const RegistrationOptions& opt) {
   ModelLabels m;
-  m.plan = resolveLabelRoles(opt.labelRoles, labelVoxelCounts(labels), readSegmentNames(in.preopLabels), in.preopLabels);
+  m.plan = resolveLabelRoles(opt.labelRoles, labelVoxelCounts(preop.labels), preop.names, in.preopLabels);
+  if (preop.layers > 1)
+    m.plan.notes.push_back(in.preopLabels.string() + ": " + std::to_string(preop.layers) +
+                           " layers of overlapping segments flattened (a shared voxel goes to the tumour, then the "
+                           "ventricles, the fixed end, the brain); label values are the segments' order in the file");
   const std::vector<Label> meshed = m.plan.meshed();
   m.voids = opt.voidLabels;
   if (opt.voidVentricles) m.voids.insert(m.plan.ventricles.begin(), m.plan.ventricles.end());
@@ -155,19 +158,20 @@ LabelImage readInputs(const RegistrationInputs& in, const RegistrationOptions& o
   auto async = [](auto f) { return std::async(std::launch::async, f); };
   const bool haveIntraopLabels = !in.intraopLabels.empty();
   pending.preop = async([&in] { return readScalarImage(in.preopImage); });
-  auto labelsRead = async([&in] { return readLabelImage(in.preopLabels); });
+  auto labelsRead = async([&in] { return readSegmentation(in.preopLabels, rolePriority); });
   pending.intraopLabels = async([&in, haveIntraopLabels] {
     return haveIntraopLabels ? readLabelImage(in.intraopLabels) : LabelImage{};
   });
   // The intraop image gives the output grid and the figures' background (read once, here).
   pending.intraopT1 = async([&in] { return in.intraopImage.empty() ? ScalarImage{} : readScalarImage(in.intraopImage); });
-  LabelImage labels = labelsRead.get();
+  Segmentation preop = labelsRead.get();
+  LabelImage& labels = preop.labels;
   requireUsableGeometry(labels.geometry, in.preopLabels.string());
   // Before meshing: a T1 of another case (or another frame) would fail only after it.
   requireOverlap(readImageGeometry(in.preopImage), in.preopImage.string(), labels.geometry, in.preopLabels.string());
-  roles = resolveModelLabels(labels, in, opt);
+  roles = resolveModelLabels(preop, in, opt);
   requireEvidenceNearBrain(in.evidence, labels, roles.plan.meshed(), in.preopLabels.string(), opt.evidence);
-  return labels;
+  return std::move(preop.labels);
 }
 
 InputImages awaitImages(PendingImages& pending, const RegistrationInputs& in) {

@@ -4,6 +4,8 @@
 
 #include "core/error.h"
 #include "image/image_io.h"
+#include "image/segmentation_io.h"
+#include "pipeline/label_roles.h"
 #include "pipeline/output_names.h"
 #include "pipeline/output_staging.h"
 #include "report/landmark_error.h"
@@ -18,7 +20,8 @@ namespace fs = std::filesystem;
 
 std::vector<fs::path> runReportJob(const ReportJobInputs& in, const std::map<Label, std::string>& names,
                                    const fs::path& outDir) {
-  const LabelImage preop = readLabelImage(in.preopLabels), warped = readLabelImage(in.warpedLabels);
+  // A layered preop .seg.nrrd flattened as register flattens it, so its values match the warped labels'.
+  const LabelImage preop = readSegmentation(in.preopLabels, rolePriority).labels, warped = readLabelImage(in.warpedLabels);
   LabelImage intraop;
   if (!in.intraopLabels.empty()) intraop = readLabelImage(in.intraopLabels);
   if (in.preopLandmarks.empty() != in.intraopLandmarks.empty())

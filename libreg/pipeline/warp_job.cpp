@@ -7,10 +7,9 @@
 
 #include "core/error.h"
 #include "image/image_io.h"
-#include "image/label_table.h"
 #include "mesh/mesh_io.h"
-#include "pipeline/label_roles.h"
 #include "mesh/rigid_surface_aabb.h"
+#include "pipeline/label_roles.h"
 #include "pipeline/output_names.h"
 #include "warp/displacement_field_io.h"
 #include "warp/vacated_gap.h"
@@ -102,15 +101,16 @@ std::vector<fs::path> runWarpJob(const WarpJobInputs& in, const fs::path& outDir
     throw InputError(in.mesh.string() + ": 'displacement' must have 3 components per node");
   const Eigen::Matrix3Xd u = d;
   const ScalarImage image = readScalarImage(in.image);
-  LabelImage labels;
-  if (!in.labels.empty()) labels = readLabelImage(in.labels);
+  Segmentation preop;
+  if (!in.labels.empty()) preop = readSegmentation(in.labels, rolePriority);
+  const LabelImage& labels = preop.labels;
   const ImageGeometry grid = in.grid.empty() ? image.geometry : readScalarImage(in.grid).geometry;
   OutputStaging staging(outDir, {output_names::warp.begin(), output_names::warp.end()});  // before the warp
   const WarpResult w = warpStage(mesh, u, grid, image, in.labels.empty() ? nullptr : &labels, in.interpolation);
   std::set<Label> present(labels.data.begin(), labels.data.end());
   const std::map<Label, std::string> names =
       in.labels.empty() ? std::map<Label, std::string>{}
-                        : labelNames(in.labelTable, readSegmentNames(in.labels), in.labels.string(), "--label-table");
+                        : labelNames(in.labelTable, preop.names, in.labels.string(), "--label-table");
   writeWarpOutputs(w, segmentInfos({present.begin(), present.end()}, names), staging);
   writeModelingField(mesh, u, image.geometry, staging.file(output_names::modelingH5),
                      staging.file(output_names::modelingNrrd));

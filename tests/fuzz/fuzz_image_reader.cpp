@@ -1,5 +1,6 @@
 // libFuzzer harness: NRRD (attached data, raw or gzip), NIfTI (.nii, .nii.gz) and MetaImage
-// (.mha) headers and data through readImageGeometry, readScalarImage and readLabelImage.
+// (.mha) headers and data through readImageGeometry, readScalarImage and readLabelImage, and
+// NRRD files through readSegmentation (Slicer .seg.nrrd, layered or not).
 // The format is chosen from the bytes as a user's file extension would name it.
 #include <cmath>
 #include <cstdint>
@@ -7,6 +8,7 @@
 
 #include "fuzz_input.h"
 #include "image/image_io.h"
+#include "image/segmentation_io.h"
 
 namespace {
 
@@ -41,5 +43,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::expectReadOrInputError([&] { (void)readImageGeometry(file.path()); }, name);
   fuzz::expectReadOrInputError([&] { checkImage(readScalarImage(file.path())); }, name);
   fuzz::expectReadOrInputError([&] { checkImage(readLabelImage(file.path())); }, name);
+  if (file.path().extension() == ".nrrd")  // Slicer segmentations, layered or not
+    fuzz::expectReadOrInputError(
+        [&] {
+          const Segmentation s = readSegmentation(file.path(), [](const std::string& n) { return int(n.size() % 3); });
+          checkImage(s.labels);
+          for (Label v : s.labels.data)
+            if (v != 0 && s.layers > 1 && !s.names.count(v)) fuzz::finding("flattened voxel of no segment");
+        },
+        name);
   return 0;
 }

@@ -152,23 +152,54 @@ TEST(LabelRoles, SegmentationNamesRoundTrip) {
   labels.data[5] = 12;
   const fs::path seg = dir.path / "case.seg.nrrd";
   writeSegmentation(labels, {{7, "Brain parenchyma", {1, 2, 3}}, {3, "Lateral ventricles", {1, 2, 3}}, {12, "Tumor", {1, 2, 3}}}, seg);
-  const auto names = readSegmentNames(seg);
-  EXPECT_EQ(names, (std::map<Label, std::string>{{3, "Lateral ventricles"}, {7, "Brain parenchyma"}, {12, "Tumor"}}));
-  const LabelPlan p = resolveLabelRoles({}, present({3, 7, 12}), names, seg);
+  const Segmentation read = readSegmentation(seg, rolePriority);
+  EXPECT_EQ(read.layers, 1);
+  EXPECT_EQ(read.labels.data, labels.data);  // one layer: the values as written
+  EXPECT_EQ(read.names, (std::map<Label, std::string>{{3, "Lateral ventricles"}, {7, "Brain parenchyma"}, {12, "Tumor"}}));
+  const LabelPlan p = resolveLabelRoles({}, present({3, 7, 12}), read.names, seg);
   EXPECT_EQ(p.brain, std::vector<Label>{7});
   EXPECT_EQ(p.ventricles, std::vector<Label>{3});
   EXPECT_EQ(p.tumour, std::vector<Label>{12});
-  // A second layer (overlapping segments) is refused, naming the file.
-  std::string text;
-  {
-    std::ifstream in(seg, std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  const auto at = text.find("Segment1_Layer:=0");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 17, "Segment1_Layer:=1");
-  std::ofstream(seg, std::ios::binary | std::ios::trunc) << text;
-  EXPECT_NE(errorOf([&] { readSegmentNames(seg); }).find("segments overlap"), std::string::npos);
   // A plain labelmap has no segment names.
-  EXPECT_TRUE(readSegmentNames(fs::path(BRAINSHIFT_SOURCE_DIR) / "tests/fuzz/corpus/image/labels_raw.nrrd").empty());
+  EXPECT_TRUE(readSegmentation(fs::path(BRAINSHIFT_SOURCE_DIR) / "tests/fuzz/corpus/image/labels_raw.nrrd", rolePriority)
+                  .names.empty());
+}
+
+// Slicer stores overlapping segments as layers (a 4-D NRRD, one component per layer): here
+// the brain painted over the whole 4³ block in layer 0 and the tumour inside it in layer 1,
+// both with value 1. Flattened, the tumour's voxels are the tumour's (it has the higher
+// priority), the rest the brain's, each segment numbered by its order in the file.
+TEST(LabelRoles, OverlappingSegmentsAreFlattenedByRole) {
+  TempDir dir;
+  const fs::path seg = dir.path / "layers.seg.nrrd";
+  std::string header =
+      "NRRD0004\ntype: unsigned char\ndimension: 4\nspace: left-posterior-superior\nsizes: 2 4 4 4\n"
+      "space directions: none (1,0,0) (0,1,0) (0,0,1)\nkinds: list domain domain domain\nendian: little\n"
+      "encoding: raw\nspace origin: (0,0,0)\n"
+      "Segment0_Name:=Brain\nSegment0_LabelValue:=1\nSegment0_Layer:=0\n"
+      "Segment1_Name:=Tumor\nSegment1_LabelValue:=1\nSegment1_Layer:=1\n\n";
+  std::string voxels;
+  std::size_t tumour = 0;
+  for (int v = 0; v < 64; ++v) {
+    const bool inTumour = v % 4 >= 2 && (v / 4) % 4 >= 2;  // i, j in 2..3
+    tumour += inTumour;
+    voxels += '\1';
+    voxels += inTumour ? '\1' : '\0';
+  }
+  std::ofstream(seg, std::ios::binary) << header << voxels;
+  const Segmentation read = readSegmentation(seg, rolePriority);
+  EXPECT_EQ(read.layers, 2);
+  EXPECT_EQ(read.names, (std::map<Label, std::string>{{1, "Brain"}, {2, "Tumor"}}));
+  ASSERT_EQ(read.labels.data.size(), 64u);
+  std::size_t tumourVoxels = 0;
+  for (int v = 0; v < 64; ++v) {
+    const bool inTumour = v % 4 >= 2 && (v / 4) % 4 >= 2;
+    EXPECT_EQ(read.labels.data[v], inTumour ? 2 : 1) << v;
+    tumourVoxels += read.labels.data[v] == 2;
+  }
+  EXPECT_EQ(tumourVoxels, tumour);
+  // A segment in a layer the file does not have is refused, naming the file and the segment.
+  header.replace(header.find("Segment1_Layer:=1"), 17, "Segment1_Layer:=5");
+  std::ofstream(seg, std::ios::binary | std::ios::trunc) << header << voxels;
+  EXPECT_NE(errorOf([&] { readSegmentation(seg, rolePriority); }).find("'Tumor' is in layer 5"), std::string::npos);
 }

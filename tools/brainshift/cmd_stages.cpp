@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "image/label_table.h"
+#include "image/segmentation_io.h"
 #include "pipeline/label_roles.h"
 #include "pipeline/report_job.h"
 #include "pipeline/warp_job.h"
@@ -46,8 +46,9 @@ void addReportCommand(CLI::App& app) {
   c->add_option("--label-table", a->labelTable, "names of the structures: brainshift | freesurfer | a colour table file (default: a .seg.nrrd's own names, else brainshift)");
   c->add_option("--out", a->out, "output directory")->required();
   c->callback([a] {
-    const std::map<Label, std::string> names = labelNames(a->labelTable, readSegmentNames(a->in.preopLabels),
-                                                          a->in.preopLabels.string(), "--label-table");
+    const std::map<Label, std::string> names =
+        labelNames(a->labelTable, readSegmentation(a->in.preopLabels, rolePriority).names, a->in.preopLabels.string(),
+                   "--label-table");
     for (const auto& f : runReportJob(a->in, names, a->out)) std::cout << "wrote " << f.string() << "\n";
   });
 }

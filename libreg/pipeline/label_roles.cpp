@@ -85,15 +85,18 @@ std::string joinLabels(const std::vector<Label>& v) {
 std::optional<LabelRole> matchRole(const std::string& name) {
   const NameForms f = forms(name);
   const std::string& s = f.compact;
-  // Order matters: "ventricle" before "csf", "cerebrospinal" before "spinal", "brain stem"
-  // before "brain".
+  // Order matters: oedema ("peritumoral edema" is swollen brain) before "tumor", "ventricle"
+  // before "csf", "cerebrospinal" before "spinal", "brain stem" before "brain", the eye's
+  // globe and the temporalis muscle before "lobe" and "temporal".
+  if (containsAny(s, {"edema", "oedema"})) return LabelRole::Brain;
   if (containsAny(s, {"tumor", "tumour", "lesion", "glioma", "glioblastoma", "meningioma", "metasta", "neoplasm",
                       "enhancing", "necro"}))
     return LabelRole::Tumour;
   if (containsAny(s, {"ventric", "choroid"}) || hasWord(f, {"vent", "ventricles"})) return LabelRole::Ventricles;
   if (containsAny(s, {"csf", "cerebrospinal"})) return LabelRole::Outside;
   if (containsAny(s, {"brainstem", "medulla", "pons", "midbrain", "spinal"})) return LabelRole::Fixed;
-  if (containsAny(s, {"skull", "bone", "scalp", "skin", "background", "unknown", "dura", "muscle", "sinus"}) ||
+  if (containsAny(s, {"skull", "bone", "scalp", "skin", "background", "unknown", "dura", "muscle", "sinus", "globe",
+                      "temporalis", "orbit"}) ||
       hasWord(f, {"air", "fat", "eye", "eyes"}))
     return LabelRole::Outside;
   if (containsAny(s, {"brain", "parenchyma", "cortex", "cortical", "matter", "cerebr", "cerebell", "thalam", "caudate",
@@ -197,18 +200,15 @@ LabelPlan resolveLabelRoles(const LabelRoleOptions& o, const std::map<Label, std
   LabelPlan plan;
   const std::map<Label, std::string> table = labelNames(o.table, segmentNames, file, o.names.table, &plan.source);
   std::map<Label, LabelRole> role;
+  std::map<Label, bool> unnamed, unknownName;  // for the notes, made once the lists are applied
   for (const auto& [l, n] : counts) {
     if (l == 0 || n == 0) continue;
     const auto it = table.find(l);
     plan.names[l] = it != table.end() ? it->second : "label" + std::to_string(l);
     const std::optional<LabelRole> r = it != table.end() ? matchRole(it->second) : std::nullopt;
     role[l] = r.value_or(LabelRole::Outside);
-    if (it == table.end())
-      plan.notes.push_back("label " + std::to_string(l) + " of " + file + " is not in " + plan.source +
-                           ": not meshed (" + flag(LabelRole::Brain) + " meshes it)");
-    else if (!r)
-      plan.notes.push_back("label " + std::to_string(l) + " '" + it->second + "' of " + file +
-                           ": no role known for the name, not meshed (" + flag(LabelRole::Brain) + " meshes it)");
+    unnamed[l] = it == table.end();
+    unknownName[l] = it != table.end() && !r;
   }
 
   // Explicit lists replace the names' roles for the labels they list.
@@ -235,6 +235,11 @@ LabelPlan resolveLabelRoles(const LabelRoleOptions& o, const std::map<Label, std
   }
 
   for (const auto& [l, r] : role) {
+    if (r == LabelRole::Outside && !explicitRole.count(l) && (unnamed[l] || unknownName[l]))
+      plan.notes.push_back("label " + std::to_string(l) + (unnamed[l] ? " of " + file + " is not in " + plan.source
+                                                                      : " '" + plan.names[l] + "' of " + file +
+                                                                            ": no role known for the name") +
+                           ": not meshed (a role's flag meshes it; " + flag(LabelRole::Brain) + " must then list every brain label)");
     switch (r) {
       case LabelRole::Brain: plan.brain.push_back(l); break;
       case LabelRole::Tumour: plan.tumour.push_back(l); break;

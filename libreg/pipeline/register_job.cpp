@@ -134,6 +134,10 @@ struct ModelLabels {
 
 ModelLabels resolveModelLabels(const Segmentation& preop, const RegistrationInputs& in, const RegistrationOptions& opt) {
   ModelLabels m;
+  if (preop.layers > 1 && !opt.labelRoles.table.empty())
+    throw InputError(opt.labelRoles.names.table + ": " + in.preopLabels.string() +
+                     " is a layered segmentation, whose values are its segments' order: its own segment names "
+                     "give the roles (drop the table)");
   m.plan = resolveLabelRoles(opt.labelRoles, labelVoxelCounts(preop.labels), preop.names, in.preopLabels);
   if (preop.layers > 1)
     m.plan.notes.push_back(in.preopLabels.string() + ": " + std::to_string(preop.layers) +

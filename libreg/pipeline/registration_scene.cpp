@@ -91,6 +91,10 @@ RegistrationScene readRegistrationScene(const fs::path& path) {
     JsonObject m(top.value("model"), top.path("model"));
     o.meshSizeMm = m.number("mesh_size_mm", o.meshSizeMm);
     if (!(o.meshSizeMm > 0)) m.fail("mesh_size_mm", "must be > 0");
+    for (const char* old : {"labels", "fixed_label"})
+      if (m.has(old))
+        m.fail(old, "label numbers are given by role now: model.label_roles {\"table\", \"brain\", \"tumour\", "
+                    "\"ventricles\", \"fixed\"} (docs/register.md, \"Label roles\")");
     if (m.has("label_roles")) o.labelRoles = parseLabelRoles(m.value("label_roles"), m.path("label_roles"), base);
     o.fixedInferiorMm = m.number("fixed_inferior_mm", o.fixedInferiorMm);
     if (!(o.fixedInferiorMm >= 0)) m.fail("fixed_inferior_mm", "must be ≥ 0 (0: nothing fixed)");

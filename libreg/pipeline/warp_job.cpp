@@ -74,9 +74,10 @@ ImageGeometry meshBoxGrid(const TetMesh& mesh, const ImageGeometry& grid, int pa
   }
   ImageGeometry box = grid;
   Eigen::Vector3d first;
-  for (int a = 0; a < 3; ++a) {
-    const int i0 = std::max(0, static_cast<int>(std::floor(lo[a])) - pad);
-    const int i1 = std::min(grid.size[a] - 1, static_cast<int>(std::ceil(hi[a])) + pad);
+  for (int a = 0; a < 3; ++a) {  // clamped as doubles: a node far off the grid (or none) stays in range
+    const double last = grid.size[a] - 1;
+    const int i0 = static_cast<int>(std::clamp(std::floor(lo[a]) - pad, 0.0, last));
+    const int i1 = static_cast<int>(std::clamp(std::ceil(hi[a]) + pad, 0.0, last));
     first[a] = i0;
     box.size[a] = std::max(1, i1 - i0 + 1);
   }

@@ -5,6 +5,7 @@
 #include <sys/utsname.h>
 
 #include <atomic>
+#include <mutex>
 
 #include "core/error.h"
 
@@ -59,6 +60,12 @@ void writeArray(hid_t file, const char* path, hid_t type, const void* values, st
 std::string itkTransformH5Image(const std::string& transformType, const double* fixedParameters,
                                 std::size_t fixedCount, const float* parameters, std::size_t count,
                                 const std::string& what) {
+  // One file at a time: register writes two fields on two threads, and HDF5 is thread-safe
+  // only when built so. Its automatic error printing is off on this thread too (the switch
+  // is per thread in a thread-safe build): a failure is our OutputError alone.
+  static std::mutex hdf5;
+  const std::lock_guard<std::mutex> lock(hdf5);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   // The core driver keeps the file in memory (no backing store); it grows in steps of the
   // expected size, so a field is allocated once.
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), what, "make file access properties"), H5Pclose);

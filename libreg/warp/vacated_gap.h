@@ -20,9 +20,9 @@ struct VacatedGapOptions {
 /// For every voxel v with vacated[v] (on `field`'s grid), sets d(x) = p + ε n − x: p the
 /// point of the preop brain `outline` (a closed triangle surface, e.g. exteriorSurface of
 /// the preop mesh) closest to the voxel centre x, n = (p − x)/|p − x| the outward direction
-/// (x lies inside the preop brain), ε = beyondMm. The field is continuous with d = 0 outside
-/// the preop brain (x → p, d → ε n) and close to the deformed brain's values at its new
-/// surface. Returns the number of voxels filled.
+/// (x lies inside the preop brain), ε = beyondMm. At the preop outline the field steps from
+/// ε n to d = 0 outside (x → p); at the deformed brain's new surface it is close to the
+/// brain's own values. Returns the number of voxels filled.
 std::size_t fillVacatedGap(DisplacementImage& field, const std::vector<std::uint8_t>& vacated,
                            const TriangleSurface& outline, const VacatedGapOptions& options = {});
 

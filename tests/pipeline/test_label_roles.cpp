@@ -20,7 +20,10 @@ namespace {
 struct TempDir {
   fs::path path = fs::temp_directory_path() / ("brainshift_label_roles_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
 };
 
 std::map<Label, std::size_t> present(std::initializer_list<Label> labels) {
@@ -43,7 +46,7 @@ std::string errorOf(const std::function<void()>& f) {
 TEST(LabelRoles, NamesGiveRoles) {
   for (const char* n : {"parenchyma", "Brain", "Left-Cerebral-White-Matter", "Right-Cerebral-Cortex", "ctx-lh-1024",
                         "Left-Cerebellum-Cortex", "Left-Thalamus", "CC_Anterior", "WM-hypointensities", "Left-VentralDC",
-                        "grey matter", "white_matter"})
+                        "grey matter", "white_matter", "peritumoral edema", "Oedema"})
     EXPECT_EQ(roleOfName(n), LabelRole::Brain) << n;
   for (const char* n : {"tumour", "Tumor", "enhancing tumor", "Glioblastoma", "lesion 1", "Meningioma"})
     EXPECT_EQ(roleOfName(n), LabelRole::Tumour) << n;
@@ -53,7 +56,7 @@ TEST(LabelRoles, NamesGiveRoles) {
   for (const char* n : {"brainstem", "Brain-Stem", "brain stem", "BRAIN_STEM", "pons", "spinal cord"})
     EXPECT_EQ(roleOfName(n), LabelRole::Fixed) << n;
   for (const char* n : {"csf", "CSF", "cerebrospinal fluid", "skull", "Unknown", "scalp", "background", "air",
-                        "something else"})
+                        "something else", "Globe_R", "Temporalis"})
     EXPECT_EQ(roleOfName(n), LabelRole::Outside) << n;
 }
 
@@ -99,6 +102,7 @@ TEST(LabelRoles, ExplicitListsOverrideTheNames) {
   o.brain = std::vector<Label>{2};
   EXPECT_EQ(resolveLabelRoles(o, present({2, 4, 16, 99}), {}, "aseg.nrrd").outside, std::vector<Label>{16});
   EXPECT_EQ(p.roleOf(99), LabelRole::Tumour);
+  for (const auto& n : p.notes) EXPECT_EQ(n.find("label 99"), std::string::npos) << "a listed label noted as not meshed: " << n;
   EXPECT_EQ(p.names.at(99), "label99");
 }
 
@@ -166,9 +170,10 @@ TEST(LabelRoles, SegmentationNamesRoundTrip) {
 }
 
 // Slicer stores overlapping segments as layers (a 4-D NRRD, one component per layer): here
-// the brain painted over the whole 4³ block in layer 0 and the tumour inside it in layer 1,
-// both with value 1. Flattened, the tumour's voxels are the tumour's (it has the higher
-// priority), the rest the brain's, each segment numbered by its order in the file.
+// the tumour in layer 1 (listed first) inside the brain painted over the whole 4³ block in
+// layer 0, both with value 1. Flattened, the tumour's voxels are the tumour's although the
+// brain comes later (the tumour's priority is higher), the rest the brain's, each segment
+// numbered by its order in the file.
 TEST(LabelRoles, OverlappingSegmentsAreFlattenedByRole) {
   TempDir dir;
   const fs::path seg = dir.path / "layers.seg.nrrd";
@@ -176,8 +181,8 @@ TEST(LabelRoles, OverlappingSegmentsAreFlattenedByRole) {
       "NRRD0004\ntype: unsigned char\ndimension: 4\nspace: left-posterior-superior\nsizes: 2 4 4 4\n"
       "space directions: none (1,0,0) (0,1,0) (0,0,1)\nkinds: list domain domain domain\nendian: little\n"
       "encoding: raw\nspace origin: (0,0,0)\n"
-      "Segment0_Name:=Brain\nSegment0_LabelValue:=1\nSegment0_Layer:=0\n"
-      "Segment1_Name:=Tumor\nSegment1_LabelValue:=1\nSegment1_Layer:=1\n\n";
+      "Segment0_Name:=Tumor\nSegment0_LabelValue:=1\nSegment0_Layer:=1\n"
+      "Segment1_Name:=Brain\nSegment1_LabelValue:=1\nSegment1_Layer:=0\n\n";
   std::string voxels;
   std::size_t tumour = 0;
   for (int v = 0; v < 64; ++v) {
@@ -189,17 +194,17 @@ TEST(LabelRoles, OverlappingSegmentsAreFlattenedByRole) {
   std::ofstream(seg, std::ios::binary) << header << voxels;
   const Segmentation read = readSegmentation(seg, rolePriority);
   EXPECT_EQ(read.layers, 2);
-  EXPECT_EQ(read.names, (std::map<Label, std::string>{{1, "Brain"}, {2, "Tumor"}}));
+  EXPECT_EQ(read.names, (std::map<Label, std::string>{{1, "Tumor"}, {2, "Brain"}}));
   ASSERT_EQ(read.labels.data.size(), 64u);
   std::size_t tumourVoxels = 0;
   for (int v = 0; v < 64; ++v) {
     const bool inTumour = v % 4 >= 2 && (v / 4) % 4 >= 2;
-    EXPECT_EQ(read.labels.data[v], inTumour ? 2 : 1) << v;
-    tumourVoxels += read.labels.data[v] == 2;
+    EXPECT_EQ(read.labels.data[v], inTumour ? 1 : 2) << v;
+    tumourVoxels += read.labels.data[v] == 1;
   }
   EXPECT_EQ(tumourVoxels, tumour);
   // A segment in a layer the file does not have is refused, naming the file and the segment.
-  header.replace(header.find("Segment1_Layer:=1"), 17, "Segment1_Layer:=5");
+  header.replace(header.find("Segment0_Layer:=1"), 17, "Segment0_Layer:=5");
   std::ofstream(seg, std::ios::binary | std::ios::trunc) << header << voxels;
   EXPECT_NE(errorOf([&] { readSegmentation(seg, rolePriority); }).find("'Tumor' is in layer 5"), std::string::npos);
 }

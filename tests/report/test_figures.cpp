@@ -137,8 +137,10 @@ TEST(Figures, AnnotatedSectionHasLegendAndOrientationLetters) {
   EXPECT_EQ(info.sectionHeight, 71);
   EXPECT_EQ(info.height, 71 + 4 + 2 * 8 * 2);  // two lines of 5-row glyphs, scale 2
   EXPECT_EQ(static_cast<int>(png->GetLargestPossibleRegion().GetSize()[1]), info.height);
-  // The section's pixels are where they were without annotations.
+  // The section's pixels are where they were without annotations: the preop contour 10 mm
+  // posterior of the COG is in the PNG where sectionPixel puts it.
   EXPECT_EQ(sectionPixel(kCog, SectionPlane::Axial, o, kCog), Eigen::Vector2i(35, 35));
+  EXPECT_TRUE(colourNear(png, sectionPixel(kCog, SectionPlane::Axial, o, kCog + Eigen::Vector3d(0, 10, 0)), kPreop));
   // Legend: the first swatch (preop colour) at the start of the second line.
   const int legendY = 71 + 4 + 8 * 2;
   EXPECT_EQ(at(png, 4 + 3, legendY + 3), kPreop);

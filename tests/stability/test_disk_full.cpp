@@ -89,6 +89,7 @@ TEST(DiskFull, ReplacingARunOnAFullDiskKeepsOneCompleteSet) {
     const fs::path out = disk.dir / "out";
     fs::create_directories(out);
     for (const auto& [name, data] : oldSet) std::ofstream(out / name, std::ios::binary) << data;
+    ASSERT_TRUE(contents(out) == oldSet) << "the earlier set did not fit the disk";
 
     const CliRun r = runCli(args(out, "8"));
     SCOPED_TRACE("free space " + std::to_string(fraction) + " of a set; exit " + std::to_string(r.code) + ": " + r.out);
@@ -104,8 +105,8 @@ TEST(DiskFull, ReplacingARunOnAFullDiskKeepsOneCompleteSet) {
       for (const auto& [name, data] : newSet) {
         ASSERT_TRUE(now.count(name)) << name << " missing";
         // Timings differ between runs (reports, HDF5's object times); the meshes and the
-        // NRRD field do not.
-        if (name.find(".vtu") != std::string::npos || name == "displacement_field.nrrd")
+        // NRRD fields do not.
+        if (name.find(".vtu") != std::string::npos || name.find(".nrrd") != std::string::npos)
           EXPECT_TRUE(now.at(name) == data) << name << " is not the new run's";
       }
     }

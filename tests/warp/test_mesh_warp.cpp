@@ -256,14 +256,33 @@ TEST(MeshModelingField, AffineDisplacementExactInsideTheUndeformedMesh) {
   EXPECT_GT(inside, 5000u);
   EXPECT_LT(maxErr, 2e-5);
   EXPECT_EQ(rep.invertedTets, 0);
-  // Inverse maps: where the resampling field's voxel x comes from X = x + r(x) inside the
-  // box, X moves back to x by the (affine, hence exactly interpolated) modelling map.
+  // The two fields are inverse maps: a voxel X (inside the box, away from its faces) moves to
+  // x = X + m(X), and the resampling field of the same mesh there, interpolated trilinearly
+  // (exact for an affine map), brings x back to X.
   double roundTrip = 0;
-  for (std::size_t v = 0; v < r.data.size(); ++v) {
-    if (r.data[v].norm() == 0) continue;
-    const Eigen::Vector3d x = grid.indexToPhysical(Eigen::Vector3d(v % 40, (v / 40) % 38, v / (40 * 38)));
-    const Eigen::Vector3d X = x + r.data[v].cast<double>();
-    roundTrip = std::max(roundTrip, (X + (A - Eigen::Matrix3d::Identity()) * X + b - x).norm());
-  }
-  EXPECT_LT(roundTrip, 2e-5);
+  int checked = 0;
+  for (int k = 2; k < grid.size[2] - 2; k += 3)
+    for (int j = 2; j < grid.size[1] - 2; j += 3)
+      for (int i = 2; i < grid.size[0] - 2; i += 3) {
+        const Eigen::Vector3d X = voxelPoint(grid, i, j, k);
+        if (!strictlyInsideBox(X, 0, 20, 2.0)) continue;
+        const Eigen::Vector3d x = X + m.data[grid.linear(i, j, k)].cast<double>();
+        const Eigen::Vector3d ijk = grid.physicalToIndex(x);
+        const Eigen::Vector3i i0 = ijk.array().floor().cast<int>();
+        if ((i0.array() < 0).any() || (i0.array() + 1 >= Eigen::Array3i(grid.size[0], grid.size[1], grid.size[2])).any()) continue;
+        const Eigen::Vector3d f = ijk - i0.cast<double>();
+        Eigen::Vector3d rx = Eigen::Vector3d::Zero();
+        bool allInside = true;
+        for (int c = 0; c < 8; ++c) {
+          const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+          const Eigen::Vector3f& r8 = r.data[grid.linear(i0.x() + di, i0.y() + dj, i0.z() + dk)];
+          allInside &= r8.norm() > 0;
+          rx += (di ? f.x() : 1 - f.x()) * (dj ? f.y() : 1 - f.y()) * (dk ? f.z() : 1 - f.z()) * r8.cast<double>();
+        }
+        if (!allInside) continue;
+        roundTrip = std::max(roundTrip, (x + rx - X).norm());
+        ++checked;
+      }
+  EXPECT_GT(checked, 100);
+  EXPECT_LT(roundTrip, 1e-4);
 }

@@ -64,7 +64,7 @@ TEST(VacatedGap, SunkenTopShowsTheOutsideLabelInFieldAndWarpAlike) {
   std::vector<std::uint8_t> vacated(now.size());
   for (std::size_t v = 0; v < now.size(); ++v) vacated[v] = before[v] && !now[v];
   const std::size_t filled = fillVacatedGap(field, vacated, exteriorSurface(mesh));
-  EXPECT_GT(filled, 400u);  // a 20 × 20 × ~3 mm slab of 1 mm voxels
+  EXPECT_GT(filled, 400u);  // a slab of 20 × 20 voxels, up to 4 layers thick
   const LabelImage warped = resampleLabels(labels, field);
   std::size_t gapFluid = 0;
   for (std::size_t v = 0; v < vacated.size(); ++v)

@@ -224,8 +224,10 @@ TEST(TangentStiffness, ParallelAssemblyEqualsSerial) {
       Eigen::SparseMatrix<double> K[2];
       for (int threads : {1, 3}) {
         const FeModel model(mesh, regs, {f, threads});
-        if (threads > 1) {
-          for (int t = 0; t < threads; ++t) ASSERT_FALSE(model.data().schedule.privateRanges[t].empty());
+        if (threads > 1) {  // the model clamps the threads to the hardware's (usableThreadCount)
+          const auto& ranges = model.data().schedule.privateRanges;
+          ASSERT_LE(ranges.size(), static_cast<std::size_t>(threads));
+          for (const auto& r : ranges) ASSERT_FALSE(r.empty());
         }
         TangentStiffness T(model, resolveBoundaryConditions(model, bc), c);
         T.assemble(u);

@@ -11,10 +11,13 @@ endif()
 option(BRAINSHIFT_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 option(BRAINSHIFT_BUILD_TESTS "Build the GoogleTest suite" ON)
 # tools/test --sanitize: every target of ours with AddressSanitizer and UndefinedBehaviorSanitizer;
-# any report aborts the test that made it.
+# any report aborts the test that made it. Pointer-overflow reports are recoverable so that
+# tests/fuzz/ubsan.supp can suppress the one inside ITK's headers (a suppression cannot stop an
+# unrecoverable handler); UBSAN_OPTIONS=halt_on_error=1 still aborts on every other one.
 option(BRAINSHIFT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(BRAINSHIFT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize-recover=pointer-overflow
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # tools/fuzz: libFuzzer harnesses of the readers (tests/fuzz), with clang; the rest of the
@@ -25,7 +28,7 @@ if(BRAINSHIFT_FUZZ)
     message(FATAL_ERROR "BRAINSHIFT_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fsanitize-recover=pointer-overflow -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
